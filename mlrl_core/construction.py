@@ -1,0 +1,169 @@
+"""Automatic construction of the hierarchy on one state space (S3, Takahashi & Asada 2000).
+
+1. Learning stage: the robot moves at random; the bottom layer's model accumulates.
+2. Assignment: visit states in order of visit count; where no module has g(s) >= theta_cover, create a module
+   with goal {s}. Continue until every sufficiently visited state is covered.
+3. Stacking: build the next layer on the winner of the layer below, explore it by activating random lower modules
+   (which act greedily), assign modules the same way, and repeat until a layer holds a single module.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .actions import Primitive
+from .control import Controller, Explorer, Timeouts
+from .hierarchy import Hierarchy
+from .layer import Layer, WinnerSpace
+from .spaces import StateSpace
+from .variables import Observation
+
+
+@dataclass(frozen=True)
+class ConstructionConfig:
+    """Parameters of the automatic construction."""
+
+    steps: tuple[int, ...] = (120_000, 40_000, 25_000, 15_000)
+    """Control steps of exploration per level, bottom first; the last value repeats for any further level."""
+    theta_cover: float = 0.6
+    """A state is covered when some module's goal state activation there is at least this."""
+    gamma: float = 0.9
+    """Discount per (macro) transition."""
+    min_visits: int = 5
+    """A state counts as sufficiently visited, and so must be covered, after this many transitions from it."""
+    hold_timeout: int = 30
+    """Control steps a motor command is held at most when the bottom state does not change."""
+    min_hold: int = 1
+    """Control steps a motor command is held at least. A robot standing on the border of two image cells flips
+    between them within a step or two; counted as transitions, that jitter swamps the model with moves that lead
+    nowhere, and a greedy module then dithers on the border."""
+    macro_timeout: int = 90
+    """Control steps a level-2 behaviour activation is held at most."""
+    timeout_growth: float = 2.0
+    """Each level above 2 may hold its activation this many times longer."""
+    max_levels: int = 6
+    """Stop stacking here even if the top layer still holds several modules."""
+
+    def __post_init__(self) -> None:
+        if not self.steps or min(self.steps) < 1:
+            raise ValueError(f"steps must list positive step counts per level, got {self.steps!r}")
+        if not 0.0 < self.theta_cover <= 1.0:
+            raise ValueError(f"theta_cover must lie in (0, 1], got {self.theta_cover}")
+        if not 1 <= self.min_hold <= self.hold_timeout:
+            raise ValueError(f"min_hold must lie in [1, hold_timeout={self.hold_timeout}], got {self.min_hold}")
+        if self.max_levels < 2:
+            raise ValueError(f"max_levels must be at least 2, got {self.max_levels}")
+
+    def budget(self, level: int) -> int:
+        """Exploration steps for `level` (1 = bottom)."""
+        return self.steps[min(level, len(self.steps)) - 1]
+
+    def timeouts(self) -> Timeouts:
+        return Timeouts(self.hold_timeout, self.macro_timeout, self.timeout_growth, self.min_hold)
+
+
+def assign_modules(layer: Layer, theta_cover: float, min_visits: int) -> list[str]:
+    """Cover every sufficiently visited state of `layer` with modules; returns the growth log."""
+    log: list[str] = []
+    layer.plan()
+    none = layer.space.none if isinstance(layer.space, WinnerSpace) else -1
+    visits = layer.model.visits
+    for s in np.argsort(-visits, kind="stable"):
+        s = int(s)
+        if visits[s] < min_visits:
+            break
+        if s == none:
+            continue
+        best = float(layer.values[s].max()) if layer.n_modules else 0.0
+        if best >= theta_cover:
+            continue
+        module = layer.add_module(frozenset({s}))
+        layer.plan()
+        log.append(
+            f"module {module.id} created at layer {layer.id} for state '{layer.describe(s)}' "
+            f"({visits[s]} visits): no module had g >= {theta_cover:.2f} (best {best:.2f})"
+        )
+    return log
+
+
+@dataclass
+class Progress:
+    """How far the learning stage has got."""
+
+    steps_done: int
+    steps_total: int
+    level: int
+    levels_built: int
+    done: bool
+
+
+@dataclass
+class AutoConstruction:
+    """Drives the learning stage of S3 one control step at a time and grows the hierarchy as it goes."""
+
+    bottom_space: StateSpace
+    actions: Primitive
+    config: ConstructionConfig
+    rng: np.random.Generator
+    growth_log: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        bottom = Layer("L1", 1, self.bottom_space, self.actions, gamma=self.config.gamma)
+        self.hierarchy = Hierarchy(bottom)
+        self.controller = Controller(self.hierarchy, self.config.timeouts(), self.rng)
+        self.level = 1
+        self.steps_done = 0
+        self._level_steps = 0
+        self._steps_total = sum(self.config.budget(k) for k in range(1, len(self.config.steps) + 1))
+        self.done = False
+        self._explore()
+
+    @property
+    def progress(self) -> Progress:
+        return Progress(self.steps_done, self._steps_total, self.level, len(self.hierarchy.layers) - 1, self.done)
+
+    def act(self, obs: Observation) -> int:
+        """The exploring motor command for this control step; builds the level once its budget is spent."""
+        if self.done:
+            raise RuntimeError("the learning stage is over; run tasks on the hierarchy instead")
+        a = self.controller.act(obs)
+        self.steps_done += 1
+        self._level_steps += 1
+        if self._level_steps >= self.config.budget(self.level):
+            self._finish_level()
+        return a
+
+    def interrupt(self) -> None:
+        """The world was reset: drop held actions so no transition spans the reset."""
+        self.controller.interrupt()
+
+    def _explore(self) -> None:
+        layer = self.hierarchy.top
+        self.controller.take_control(layer.level, Explorer(f"explore {layer.id}", layer.actions.n), record=True)
+
+    def _finish_level(self) -> None:
+        layer = self.hierarchy.top
+        self.growth_log += assign_modules(layer, self.config.theta_cover, self.config.min_visits)
+        self.hierarchy.touch()
+        n = layer.n_modules
+        if n == 0:
+            self.growth_log.append(f"layer {layer.id} has no sufficiently visited state; construction stops")
+            self.done = True
+        elif n == 1:
+            self.growth_log.append(f"layer {layer.id} holds a single module: the top of the hierarchy")
+            self.done = True
+        elif layer.level >= self.config.max_levels:
+            self.growth_log.append(f"layer {layer.id} still holds {n} modules at max_levels; construction stops")
+            self.done = True
+        if self.done:
+            self.controller.interrupt()
+            return
+        self.hierarchy.stack(self.config.gamma)
+        self.level += 1
+        self._level_steps = 0
+        if self.level > len(self.config.steps):
+            self._steps_total += self.config.budget(self.level)
+        self.growth_log.append(f"layer {self.hierarchy.top.id} stacked on the winner of {layer.id}'s {n} modules")
+        self._explore()

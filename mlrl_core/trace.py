@@ -1,0 +1,43 @@
+"""The trace: every control step's layer states, active chain and motor command.
+
+It is the data behind the activation timelines of the paper's Figs. 11, 16 and 17. Goal activations need not be
+stored: a layer's values are fixed once it is built, so g is recovered from the recorded states.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class TraceStep:
+    """One control step as the hierarchy saw it."""
+
+    step: int
+    states: tuple[int, ...]
+    chain: tuple[str, ...]
+    action: int
+
+
+class Trace:
+    """A bounded record of the most recent control steps."""
+
+    def __init__(self, capacity: int = 20_000) -> None:
+        self._steps: deque[TraceStep] = deque(maxlen=capacity)
+
+    def record(self, step: int, states: list[int], chain: list[str], action: int) -> None:
+        self._steps.append(TraceStep(step, tuple(states), tuple(chain), action))
+
+    def clear(self) -> None:
+        self._steps.clear()
+
+    def __len__(self) -> int:
+        return len(self._steps)
+
+    def __iter__(self):  # type: ignore[no-untyped-def]
+        return iter(self._steps)
+
+    def last(self, n: int) -> list[TraceStep]:
+        """The most recent n steps, oldest first."""
+        return list(self._steps)[-n:]

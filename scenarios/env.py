@@ -1,0 +1,148 @@
+"""`SoccerEnv`: the soccer world as a Gymnasium environment, after dm_control's Environment(physics, task).
+
+The world (`SoccerWorld`) holds the bodies, the sensor rig turns the robot's pose into the observation, and a task
+object says where episodes start and when they succeed. `step()` is the learning loop's inner call, about 200,000
+times per experiment, so it does one motor command, one physics step, one pose read and the analytic sensors;
+it never renders.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from mlrl_core import Variable
+from scenarios.scenario import Scenario, load_scenario
+from scenarios.tasks import Explore, Pose2D, ScenarioTask, Task
+from scenarios.world.render import render_perspective
+from scenarios.world.robot import N_ACTIONS
+from scenarios.world.variants import WORLD_VARIANTS
+from scenarios.world.world import SoccerWorld
+
+
+class SoccerEnv(gym.Env[np.ndarray, int]):
+    """The PWS robot on the soccer field with 9 wheel actions and logical camera sensors (CONTRACT.md).
+
+    reset(options={"task": name}) runs one of the scenario's tasks: reward 1 and `terminated` on success, truncated
+    at its time limit. Without a task it is the learning stage: a random pose, no reward, truncated after 5 min.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self, scenario: str | Scenario = "navigation", render_mode: str | None = None, seed: int | None = None
+    ) -> None:
+        """`seed` seeds the first `reset()` that gives none, and the action space."""
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.render_mode = render_mode
+        self.scenario = load_scenario(scenario) if isinstance(scenario, str) else scenario
+        variant = WORLD_VARIANTS[self.scenario.world]
+        self.world = SoccerWorld(variant.world)
+        """The physics: bodies, poses, scene description (`world.body_poses()`, `world.scene()`)."""
+        self.sensors = variant.sensor_rig()
+        field = variant.world.field
+        self.tasks: dict[str, ScenarioTask] = {
+            name: ScenarioTask(name, spec, field) for name, spec in self.scenario.tasks.items()
+        }
+        self._explore = Explore(field)
+        self._task: Task = self._explore
+        self._default_seed = seed
+        self._limits = (field.half_length + max((g.depth for g in field.goals), default=0.0), field.half_width)
+        self.action_space = spaces.Discrete(N_ACTIONS)
+        low = np.array([v.low for v in self.obs_variables], dtype=np.float32)
+        high = np.array([v.high for v in self.obs_variables], dtype=np.float32)
+        self.observation_space = spaces.Box(low, high, dtype=np.float32)
+        if seed is not None:
+            self.action_space.seed(seed)
+
+    # -- what the learner sees -----------------------------------------------------------------------------------
+    @property
+    def variables(self) -> list[Variable]:
+        """The named sensor variables (no `_seen` flags), e.g. goal_persp_x ... goal_omni_y, each in [0, 1]."""
+        return self.sensors.variables
+
+    @property
+    def obs_variables(self) -> list[Variable]:
+        """One Variable per entry of the observation vector, `_seen` flags included."""
+        return self.sensors.obs_variables
+
+    def named(self, obs: np.ndarray) -> dict[str, float]:
+        """The observation's sensor variables by name; NaN where the object is not seen."""
+        return self.sensors.named(obs)
+
+    # -- Gymnasium API -------------------------------------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode: of the task `options["task"]`, or of the learning stage when it is None or absent."""
+        if seed is None and self._default_seed is not None:
+            seed, self._default_seed = self._default_seed, None  # the constructor's seed, used once
+        super().reset(seed=seed)
+        name = (options or {}).get("task")
+        if name is None:
+            self._task = self._explore
+        elif name in self.tasks:
+            self._task = self.tasks[name]
+        else:
+            raise ValueError(f"options['task']: unknown task {name!r}; allowed: {sorted(self.tasks)} or None")
+        self.world.reset()
+        pose = self._task.start_pose(self.np_random)
+        self.world.set_robot_pose(*pose)
+        return self.sensors.observe(*pose), self._info(pose, False)
+
+    def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One control period (1/30 s) with `action` = 3 * left_level + right_level."""
+        a = int(action)
+        if not 0 <= a < N_ACTIONS:
+            raise ValueError(f"action must be in [0, {N_ACTIONS}), got {action!r}")
+        world = self.world
+        world.step(a)
+        pose = world.robot_pose()
+        success = self._task.success(pose)
+        truncated = not success and world.steps >= self._task.max_steps
+        return self.sensors.observe(*pose), float(success), success, truncated, self._info(pose, success)
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        """The perspective camera image when render_mode is "rgb_array"; None otherwise."""
+        return self.render_perspective() if self.render_mode == "rgb_array" else None
+
+    def close(self) -> None:
+        """Release the pybullet client."""
+        self.world.close()
+
+    # -- lab extras (CONTRACT.md) --------------------------------------------------------------------------------
+    def render_perspective(self) -> np.ndarray:
+        """TinyRenderer image (240, 320, 3) uint8 from the robot's perspective camera, for the viewer only."""
+        x, y, heading = self.world.robot_pose()
+        return render_perspective(self.world.cid, self.sensors.perspective, x, y, heading)
+
+    def observation_at(self, x: float, y: float, heading_rad: float) -> np.ndarray:
+        """The observation the robot would read at this pose. The sensors are analytic in the robot's pose, so the
+        world is not touched at all: every body stays where it is."""
+        return self.sensors.observe(float(x), float(y), float(heading_rad))
+
+    def target_observation(self, task: str) -> np.ndarray:
+        """The observation at the target pose of `task` (the paper's target situation)."""
+        if task not in self.tasks:
+            raise ValueError(f"unknown task {task!r}; allowed: {sorted(self.tasks)}")
+        return self.observation_at(*self.tasks[task].target_pose())
+
+    def set_robot_pose(self, x: float, y: float, heading_rad: float) -> None:
+        """Teleport the robot to rest at (x, y) facing `heading_rad` (an intervention); the episode clock runs on."""
+        hx, hy = self._limits
+        if not (abs(x) <= hx and abs(y) <= hy):
+            raise ValueError(f"robot pose ({x}, {y}) is off the field: need |x| <= {hx} and |y| <= {hy}")
+        self.world.set_robot_pose(float(x), float(y), float(heading_rad))
+
+    def _info(self, pose: Pose2D, success: bool) -> dict[str, Any]:
+        return {"success": success, "robot": pose, "sim_time": self.world.sim_time, "task": self._task.name}
+
+
+def with_render_mode(spec: gym.envs.registration.EnvSpec, render_mode: str | None) -> gym.envs.registration.EnvSpec:
+    """`spec` with `render_mode` among its kwargs, as `gymnasium.make` would record it."""
+    return dataclasses.replace(spec, kwargs={**spec.kwargs, "render_mode": render_mode})

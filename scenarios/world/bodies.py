@@ -1,0 +1,47 @@
+"""Turning `Part`s into pybullet shapes and bodies; the only place that knows pybullet's shape arguments."""
+
+from __future__ import annotations
+
+import pybullet as pb
+
+from scenarios.world.parts import Part
+
+
+def shape_kwargs(part: Part) -> dict[str, object]:
+    """The geometry arguments shared by `createVisualShape` and `createCollisionShape` for `part`."""
+    if part.shape == "box":
+        return {"shapeType": pb.GEOM_BOX, "halfExtents": part.half_extents}
+    if part.shape == "cylinder":
+        return {"shapeType": pb.GEOM_CYLINDER, "radius": part.size[0], "height": part.size[2]}
+    return {"shapeType": pb.GEOM_SPHERE, "radius": part.size[0]}
+
+
+def visual_shape(part: Part, cid: int, local: bool = False) -> int:
+    """A visual shape for `part`; with `local`, the part's pose becomes the shape's frame in its link."""
+    kw = shape_kwargs(part)
+    if part.shape == "cylinder":
+        kw["length"] = kw.pop("height")  # createVisualShape spells the cylinder's height "length"
+    frame = {"visualFramePosition": part.position, "visualFrameOrientation": part.quaternion} if local else {}
+    return pb.createVisualShape(**kw, rgbaColor=(*part.color, 1.0), **frame, physicsClientId=cid)
+
+
+def collision_shape(part: Part, cid: int, local: bool = False) -> int:
+    """A collision shape for `part`; with `local`, the part's pose becomes the shape's frame in its link."""
+    frame = {"collisionFramePosition": part.position, "collisionFrameOrientation": part.quaternion} if local else {}
+    return pb.createCollisionShape(**shape_kwargs(part), **frame, physicsClientId=cid)
+
+
+def create_static_bodies(parts: list[Part], cid: int) -> dict[str, int]:
+    """One fixed body per part (mass 0), so each keeps its own colour; returns body ids by part name."""
+    ids: dict[str, int] = {}
+    for part in parts:
+        col = collision_shape(part, cid) if part.collide else -1
+        ids[part.name] = pb.createMultiBody(
+            baseMass=0.0,
+            baseCollisionShapeIndex=col,
+            baseVisualShapeIndex=visual_shape(part, cid),
+            basePosition=part.position,
+            baseOrientation=part.quaternion,
+            physicsClientId=cid,
+        )
+    return ids

@@ -1,0 +1,181 @@
+"""Analytic cameras: where an object's colour region lies in each image, without rendering [ours, DESIGN §4].
+
+The robot has a perspective camera with a wide-angle lens looking forward and an omni-directional camera
+[paper §3]. Each logical sensor reports the image centroid (x, y) of an object's colour region, in [0, 1] with x to
+the right and y down, or None when the object is not seen.
+
+- `PerspectiveCamera` is a pinhole pitched down from the horizon. Points on faces turned away or outside the view
+  drop out, and the rest are weighted by their area in the image, so the centroid tracks the colour centroid of
+  the rendered image (`render.py` draws from the same camera).
+- `OmniCamera` is a single-viewpoint mirror: the image radius grows with ground distance and saturates,
+  r = 0.5 * rho / (rho + rho_half), up to a range limit; the robot's forward direction is up in the image.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from scenarios.world.parts import Vec3
+from scenarios.world.surfaces import Surfaces
+
+
+@dataclass(frozen=True)
+class PerspectiveSpec:
+    """Intrinsics and tilt of the wide-angle perspective camera."""
+
+    hfov_deg: float = 100.0
+    width: int = 320
+    height: int = 240
+    pitch_deg: float = 10.0
+    """Tilt below the horizon (deg). The camera stands above the goal, so the goal sinks down the image as the
+    robot comes close."""
+    near: float = 0.02
+    far: float = 20.0
+    min_area_px: float = 12.0
+    """A colour region smaller than this many pixels (of the width x height image) counts as not seen."""
+
+
+@dataclass(frozen=True)
+class OmniSpec:
+    """The omni-directional mirror's radial map."""
+
+    half_radius_distance: float = 1.0
+    """Ground distance (m) that maps to half the image radius."""
+    max_range: float = 8.0
+    """Farther than this the mirror shows nothing; the field's diagonal is about 7.2 m."""
+
+
+class PerspectiveCamera:
+    """A forward pinhole camera mounted on the robot at `mount` = (forward, left, height) metres."""
+
+    def __init__(self, spec: PerspectiveSpec, mount: Vec3) -> None:
+        self.spec = spec
+        self.mount = mount
+        self.kx = 0.5 / math.tan(math.radians(spec.hfov_deg) / 2)
+        """Focal length in image widths: x = 0.5 + kx * X / Z."""
+        self.ky = self.kx * spec.width / spec.height
+        """Focal length in image heights (square pixels)."""
+        self.vfov_deg = math.degrees(2 * math.atan(0.5 / self.ky))
+        self._sp = math.sin(math.radians(spec.pitch_deg))
+        self._cp = math.cos(math.radians(spec.pitch_deg))
+        self._min_area = spec.min_area_px / (spec.width * spec.height)
+        self._u_max = 0.5 / self.kx  # |X / Z| at the image's side edges
+        self._v_max = 0.5 / self.ky
+        # Widest bearing off the heading that any pixel sees: the bottom corners of a pitched image reach past
+        # half the horizontal field of view.
+        corners = np.array([(sx * self._u_max, sy * self._v_max, 1.0) for sx in (-1, 1) for sy in (-1, 1)])
+        fwd = self._cp * corners[:, 2] - self._sp * corners[:, 1]
+        self._half_azimuth = float(np.arctan2(np.abs(corners[:, 0]), fwd).max()) + 1e-3
+
+    def frame(self, x: float, y: float, heading: float) -> tuple[np.ndarray, np.ndarray]:
+        """The camera's eye (3,) and rotation (3, 3) whose rows are image right, image down and forward."""
+        ch, sh = math.cos(heading), math.sin(heading)
+        sp, cp = self._sp, self._cp
+        mf, ml, mz = self.mount
+        eye = np.array((x + mf * ch - ml * sh, y + mf * sh + ml * ch, mz))
+        rot = np.array(((sh, -ch, 0.0), (-sp * ch, -sp * sh, -cp), (cp * ch, cp * sh, -sp)))
+        return eye, rot
+
+    def prepare(self, surfaces: Surfaces) -> PerspectiveTarget:
+        """Pack `surfaces` so that one matrix product per step gives every point's camera coordinates."""
+        pts, nrm = surfaces.points, surfaces.normals
+        offsets = np.einsum("ij,ij->i", pts, nrm)
+        lhs = np.column_stack([pts, nrm, offsets, np.ones(len(pts))])
+        cx, cy = (float(c) for c in pts[:, :2].mean(axis=0))
+        radius = float(np.hypot(pts[:, 0] - cx, pts[:, 1] - cy).max())
+        # Image area of a small patch is f^2 * A * n.(c - p) / Z^3; fold f^2 (in image fractions) into the areas.
+        return PerspectiveTarget(np.ascontiguousarray(lhs), surfaces.areas * self.kx * self.ky, (cx, cy), radius)
+
+    def centroid(self, target: PerspectiveTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
+        """The image centroid of the part of `target` in view from robot pose (x, y, heading), or None.
+
+        Same answer as `project`, but a target wholly beside the field of view is rejected in a few microseconds,
+        which is most steps of a random walk.
+        """
+        ch, sh = math.cos(heading), math.sin(heading)
+        ex, ey = x + self.mount[0] * ch - self.mount[1] * sh, y + self.mount[0] * sh + self.mount[1] * ch
+        dx, dy = target.centre[0] - ex, target.centre[1] - ey
+        dist = math.hypot(dx, dy)
+        if dist > target.radius:
+            off = abs(math.remainder(math.atan2(dy, dx) - heading, math.tau))
+            if off > self._half_azimuth + math.asin(target.radius / dist):
+                return None
+        return self.project(target, x, y, heading)
+
+    def project(self, target: PerspectiveTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
+        """The image centroid of the part of `target` in view, computed over every surface point.
+
+        Each surface point counts with its area in the image; points on faces turned away from the camera, behind
+        it or outside the image count zero. Nothing is hidden behind other boxes: the goal's parts are thin and all
+        of one colour, and the rendered centroid still agrees to within a few hundredths of the image.
+        """
+        eye, rot = self.frame(x, y, heading)
+        rhs = np.zeros((8, 4))
+        rhs[0:3, 0:3] = rot.T
+        rhs[7, 0:3] = -(rot @ eye)
+        rhs[3:6, 3] = eye
+        rhs[6, 3] = -1.0
+        cam = target.lhs @ rhs  # columns: right, down, forward (camera frame) and n . (eye - p)
+        z = cam[:, 2]
+        inv = 1.0 / np.maximum(z, self.spec.near)
+        u = cam[:, 0] * inv
+        v = cam[:, 1] * inv
+        keep = (cam[:, 3] > 0.0) & (z > self.spec.near) & (np.abs(u) <= self._u_max) & (np.abs(v) <= self._v_max)
+        w = target.areas * cam[:, 3] * (inv * inv * inv) * keep
+        total = w.sum()
+        if total < self._min_area:
+            return None
+        return (0.5 + self.kx * float(w @ u) / total, 0.5 + self.ky * float(w @ v) / total)
+
+
+@dataclass(frozen=True)
+class PerspectiveTarget:
+    """An object's surface samples packed for `PerspectiveCamera.centroid`: rows [p, n, n . p, 1], and areas."""
+
+    lhs: np.ndarray
+    areas: np.ndarray
+    centre: tuple[float, float]
+    radius: float
+    """A circle on the ground (x, y) that holds every point, for the quick out-of-view test."""
+
+
+class OmniCamera:
+    """The omni-directional camera at the robot's centre: bearing is preserved, radius grows with distance."""
+
+    def __init__(self, spec: OmniSpec) -> None:
+        self.spec = spec
+
+    def radius(self, distance: float | np.ndarray) -> float | np.ndarray:
+        """Image radius (0 at the centre, 0.5 at the rim) of a point at this ground distance."""
+        return 0.5 * distance / (distance + self.spec.half_radius_distance)
+
+    def prepare(self, surfaces: Surfaces) -> OmniTarget:
+        """Pack `surfaces` as rows [x, y, 1], so one product per step gives every point in the robot's frame."""
+        pts = surfaces.points
+        lhs = np.column_stack([pts[:, 0], pts[:, 1], np.ones(len(pts))])
+        return OmniTarget(np.ascontiguousarray(lhs), surfaces.areas)
+
+    def centroid(self, target: OmniTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
+        """Area-weighted image centroid of the target's points within range, or None if none are."""
+        ch, sh = math.cos(heading), math.sin(heading)
+        rhs = np.array(((ch, -sh), (sh, ch), (-(x * ch + y * sh), x * sh - y * ch)))
+        local = target.lhs @ rhs  # columns: forward, left
+        rho = np.sqrt(np.einsum("ij,ij->i", local, local))
+        w = target.areas * (rho <= self.spec.max_range)
+        total = w.sum()
+        if total <= 0.0:
+            return None
+        fwd, left = (w * (0.5 / (rho + self.spec.half_radius_distance))) @ local / total  # r / rho per point
+        # Forward is up (y falls) and the robot's left is left in the image (x falls).
+        return (0.5 - float(left), 0.5 - float(fwd))
+
+
+@dataclass(frozen=True)
+class OmniTarget:
+    """An object's surface samples packed for `OmniCamera.centroid`: rows [x, y, 1], and areas."""
+
+    lhs: np.ndarray
+    areas: np.ndarray

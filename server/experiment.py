@@ -1,0 +1,144 @@
+"""One experiment: a scenario's world and its learner, stepped by the worker or by the headless CLI.
+
+It knows nothing of processes or HTTP: the worker calls `learn` and `step_episode` in small chunks and publishes
+what `snapshot` returns.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+import scenarios
+from mlrl_core import AutoConstruction, TaskRunner
+from scenarios.recipe import bottom_space, construction_config, wheel_actions
+from scenarios.scenario import Scenario
+
+
+class Experiment:
+    """A scenario's world, its automatic construction (S3) and, once built, task runs on the hierarchy."""
+
+    def __init__(self, scenario: str | Scenario, seed: int, learning_scale: float = 1.0) -> None:
+        self.scenario = scenarios.load_scenario(scenario) if isinstance(scenario, str) else scenario
+        self.seed = seed
+        self.env = scenarios.make_env(self.scenario, seed=seed)
+        self.world = self.env.unwrapped
+        self.config = construction_config(self.scenario, learning_scale)
+        self.builder = AutoConstruction(
+            bottom_space(self.scenario, self.world.variables),
+            wheel_actions(),
+            self.config,
+            np.random.default_rng(seed),
+        )
+        obs, _ = self.env.reset(seed=seed)
+        self._obs = self.world.named(obs)
+        self._runner: TaskRunner | None = None
+        self._episode_steps = 0
+        self._last_action = -1
+
+    @property
+    def hierarchy(self):  # type: ignore[no-untyped-def]
+        return self.builder.hierarchy
+
+    @property
+    def learning_done(self) -> bool:
+        return self.builder.done
+
+    @property
+    def progress(self) -> dict[str, int]:
+        p = self.builder.progress
+        return {
+            "steps_done": p.steps_done,
+            "steps_total": p.steps_total,
+            "level": p.level,
+            "levels_built": p.levels_built,
+        }
+
+    def learn(self, max_steps: int) -> int:
+        """Advance the learning stage by up to `max_steps` control steps; returns the steps taken."""
+        env, world, builder = self.env, self.world, self.builder
+        obs = self._obs
+        taken = 0
+        while taken < max_steps and not builder.done:
+            a = builder.act(obs)
+            raw, _, terminated, truncated, _ = env.step(a)
+            obs = world.named(raw)
+            taken += 1
+            if terminated or truncated:
+                raw, _ = env.reset()
+                obs = world.named(raw)
+                builder.interrupt()
+        self._obs = obs
+        self._last_action = builder.controller.frames[-1].action if builder.controller.frames else -1
+        return taken
+
+    def task_names(self) -> list[str]:
+        return list(self.scenario.tasks)
+
+    def start_episode(self, task: str, seed: int) -> None:
+        """Place the robot for `task` and hand control to the hierarchy."""
+        if task not in self.scenario.tasks:
+            raise ValueError(f"unknown task {task!r}; scenario {self.scenario.name!r} has {self.task_names()}")
+        if not self.learning_done:
+            raise RuntimeError("the learning stage is not finished; tasks run on the built hierarchy")
+        target = self.scenario.tasks[task].target
+        target_obs = self.world.named(self.world.observation_at(target.x, target.y, math.radians(target.heading_deg)))
+        self._runner = TaskRunner(self.hierarchy, target_obs, self.config.timeouts(), np.random.default_rng(seed))
+        raw, _ = self.env.reset(seed=seed, options={"task": task})
+        self._obs = self.world.named(raw)
+        self._episode_steps = 0
+
+    def step_episode(self) -> dict[str, Any] | None:
+        """One control step of the running episode; the result once it has ended."""
+        if self._runner is None:
+            raise RuntimeError("no episode is running; call start_episode first")
+        a = self._runner.act(self._obs)
+        self._last_action = a
+        raw, _, terminated, truncated, info = self.env.step(a)
+        self._obs = self.world.named(raw)
+        self._episode_steps += 1
+        if terminated or truncated:
+            return {"success": bool(info["success"]), "steps": self._episode_steps}
+        return None
+
+    def run_episode(self, task: str, seed: int) -> dict[str, Any]:
+        """A whole episode at full speed."""
+        self.start_episode(task, seed)
+        while (result := self.step_episode()) is None:
+            pass
+        return result
+
+    def hierarchy_structure(self) -> dict[str, Any]:
+        structure = self.hierarchy.structure()
+        structure["growth_log"] = list(self.builder.growth_log)
+        return structure
+
+    def activations(self) -> dict[str, Any]:
+        controller = self._runner.controller if self._runner is not None else self.builder.controller
+        states = self.hierarchy.states(self._obs)
+        chain = self._runner.chain if self._runner is not None else controller.chain
+        layers = self.hierarchy.layers
+        return {
+            "g": self.hierarchy.activations(states),
+            "chain": chain,
+            "states": {
+                layer.id: layer.describe(s) if s >= 0 else "not placed" for layer, s in zip(layers, states, strict=True)
+            },
+            "action": self._last_action,
+        }
+
+    def snapshot(self) -> dict[str, Any]:
+        """What the viewer and REST need of this instant."""
+        return {
+            "poses": self.world.world.body_poses(),
+            "observation": {k: (None if v != v else float(v)) for k, v in self._obs.items()},
+            "activations": self.activations(),
+        }
+
+    def scene(self) -> list[dict[str, Any]]:
+        return self.world.world.scene()
+
+    def render_perspective(self) -> np.ndarray:
+        return self.world.render_perspective()

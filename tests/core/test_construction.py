@@ -1,0 +1,119 @@
+"""Automatic construction (S3) and task execution in a grid world of rooms, where every answer is known."""
+
+import numpy as np
+import pytest
+
+from mlrl_core import AutoConstruction, ConstructionConfig, TaskRunner
+from mlrl_core.construction import assign_modules
+
+from .worlds import RoomsWorld
+
+CONFIG = ConstructionConfig(steps=(20_000, 20_000), theta_cover=0.6, gamma=0.9, hold_timeout=3, macro_timeout=20)
+
+
+def build(seed: int, world: RoomsWorld, config: ConstructionConfig = CONFIG) -> AutoConstruction:
+    builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(seed))
+    obs = world.reset()
+    while not builder.done:
+        obs = world.step(builder.act(obs))
+    return builder
+
+
+@pytest.fixture(scope="module")
+def rooms() -> tuple[RoomsWorld, AutoConstruction]:
+    world = RoomsWorld(9, seed=1)
+    return world, build(0, world)
+
+
+def test_every_sufficiently_visited_state_is_covered(rooms) -> None:
+    world, builder = rooms
+    bottom = builder.hierarchy.bottom
+    visited = bottom.model.visits >= CONFIG.min_visits
+    assert visited.sum() == len(world.free)  # every free cell of the rooms
+    assert np.all(bottom.values[visited].max(axis=1) >= CONFIG.theta_cover)
+    assert 2 <= bottom.n_modules <= 16
+
+
+def test_stacking_ends_with_a_single_top_module(rooms) -> None:
+    _, builder = rooms
+    layers = builder.hierarchy.layers
+    assert len(layers) >= 2
+    assert layers[-1].n_modules == 1
+    assert all(low.n_modules > up.n_modules for low, up in zip(layers, layers[1:], strict=False))
+    assert any("single module" in line for line in builder.growth_log)
+    created = [line for line in builder.growth_log if "created" in line]
+    assert len(created) == sum(layer.n_modules for layer in layers)
+
+
+def test_the_hierarchy_reaches_every_cell_from_every_start(rooms) -> None:
+    world, builder = rooms
+    timeouts = CONFIG.timeouts()
+    taken = shortest = 0
+    for target in world.free:
+        runner = TaskRunner(builder.hierarchy, world.observe(target), timeouts, np.random.default_rng(1))
+        for start in world.free:
+            runner.reset()
+            obs = world.reset(start)
+            d = world.distance(start, target)
+            for _ in range(2 * d + 20):
+                if world.pos == target:
+                    break
+                obs = world.step(runner.act(obs))
+                taken += 1
+            assert world.pos == target, f"from {start} to {target}: chain {runner.chain}"
+            shortest += d
+    assert taken < 1.5 * shortest  # hierarchical, so not optimal, but close
+
+
+def test_control_descends_from_the_top(rooms) -> None:
+    world, builder = rooms
+    target, start = (8, 8), (0, 0)
+    runner = TaskRunner(builder.hierarchy, world.observe(target), CONFIG.timeouts(), np.random.default_rng(1))
+    obs = world.reset(start)
+    levels = []
+    while world.pos != target:
+        obs = world.step(runner.act(obs))
+        levels.append(runner.level)
+    top = len(builder.hierarchy.layers)
+    assert levels[0] == top
+    assert levels == sorted(levels, reverse=True)
+    assert runner.act(obs) == world.actions().rest and runner.reached
+
+
+def test_same_seed_same_hierarchy() -> None:
+    a = build(3, RoomsWorld(9, seed=2))
+    b = build(3, RoomsWorld(9, seed=2))
+    assert a.growth_log == b.growth_log
+    for la, lb in zip(a.hierarchy.layers, b.hierarchy.layers, strict=True):
+        np.testing.assert_array_equal(la.values, lb.values)
+    c = build(4, RoomsWorld(9, seed=2))
+    assert c.growth_log != a.growth_log
+
+
+def test_assignment_skips_rarely_visited_states() -> None:
+    world = RoomsWorld(9, seed=1)
+    config = ConstructionConfig(steps=(200,), hold_timeout=3)
+    builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
+    obs = world.reset((0, 0))
+    for _ in range(199):
+        obs = world.step(builder.act(obs))
+    bottom = builder.hierarchy.bottom
+    log = assign_modules(bottom, 0.6, min_visits=1000)
+    assert log == [] and bottom.n_modules == 0
+
+
+def test_progress_counts_steps() -> None:
+    world = RoomsWorld(9, seed=1)
+    builder = AutoConstruction(world.space(), world.actions(), CONFIG, np.random.default_rng(0))
+    obs = world.reset()
+    for _ in range(500):
+        obs = world.step(builder.act(obs))
+    p = builder.progress
+    assert (p.steps_done, p.steps_total, p.level, p.done) == (500, 40_000, 1, False)
+
+
+def test_bad_config_is_named() -> None:
+    with pytest.raises(ValueError, match="theta_cover"):
+        ConstructionConfig(theta_cover=0.0)
+    with pytest.raises(ValueError, match="steps"):
+        ConstructionConfig(steps=())
