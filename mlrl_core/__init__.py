@@ -1,21 +1,26 @@
-"""The multi-layered learning system of Takahashi & Asada: pure numpy and scipy, no world, no I/O."""
+"""The multi-layered learning system of Takahashi & Asada: pure numpy and scipy, no world, no I/O but save/load."""
 
-from .actions import Modules, Primitive, wheel_labels
+from .actions import ActionSpace, Modules, Parallel, Primitive, wheel_labels
+from .activation import Activation
 from .construction import AutoConstruction, ConstructionConfig, Progress, assign_modules
-from .control import Controller, Explorer, Greedy, Timeouts
+from .control import Commands, Controller, Explorer, Greedy, Timeouts
 from .hierarchy import Hierarchy
-from .layer import Layer, WinnerSpace
+from .layer import Layer
+from .learners import ModelBased, QLearning, make_learner
 from .model import TransitionModel
 from .module import LearningModule
 from .planning import Plan, value_iteration
-from .spaces import LOST, Grid, StateSpace, Union
-from .task import TaskRunner, targets_of
+from .spaces import LOST, Grid, Product, StateSpace, Union
+from .task import TaskRunner, targets_of, task_path
 from .trace import Trace, TraceStep
 from .variables import Observation, Variable
 
 __all__ = [
     "LOST",
+    "ActionSpace",
+    "Activation",
     "AutoConstruction",
+    "Commands",
     "ConstructionConfig",
     "Controller",
     "Explorer",
@@ -24,11 +29,15 @@ __all__ = [
     "Hierarchy",
     "Layer",
     "LearningModule",
+    "ModelBased",
     "Modules",
     "Observation",
+    "Parallel",
     "Plan",
     "Primitive",
+    "Product",
     "Progress",
+    "QLearning",
     "StateSpace",
     "TaskRunner",
     "Timeouts",
@@ -37,9 +46,10 @@ __all__ = [
     "TransitionModel",
     "Union",
     "Variable",
-    "WinnerSpace",
     "assign_modules",
+    "make_learner",
     "targets_of",
+    "task_path",
     "value_iteration",
     "wheel_labels",
 ]

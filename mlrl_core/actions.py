@@ -1,9 +1,12 @@
-"""Action spaces: motor commands at the bottom, behaviour activation of lower modules above."""
+"""Action spaces: motor commands at the bottom, behaviour activation of lower modules above (S2, S5)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+from .module import LearningModule
 
 
 @dataclass(frozen=True)
@@ -25,22 +28,78 @@ class Primitive:
     def n(self) -> int:
         return len(self.labels)
 
+    @property
+    def name(self) -> str:
+        return f"{self.actuator} ({self.n})"
+
     def describe(self, action: int) -> str:
         return f"{self.actuator} {self.labels[action]}"
 
 
 @dataclass(frozen=True)
 class Modules:
-    """Behaviour activation: action k activates module k of the layer below."""
+    """Behaviour activation: action k activates `modules[k]`, a module of a layer below."""
 
-    module_ids: tuple[str, ...]
+    modules: tuple[LearningModule, ...]
+
+    def __post_init__(self) -> None:
+        if not self.modules:
+            raise ValueError("Modules needs at least one lower module to activate")
 
     @property
     def n(self) -> int:
-        return len(self.module_ids)
+        return len(self.modules)
+
+    @property
+    def name(self) -> str:
+        layers = sorted({m.layer_id for m in self.modules})
+        return f"activate one of {self.n} modules of {'/'.join(layers)}"
 
     def describe(self, action: int) -> str:
-        return f"activate {self.module_ids[action]}"
+        return f"activate {self.modules[action].id}"
+
+
+Group = Primitive | Modules
+
+
+@dataclass(frozen=True)
+class Parallel:
+    """One choice per actuator group at once (S5): e.g. one vehicle module and one kicking-device module."""
+
+    groups: tuple[Group, ...]
+
+    def __post_init__(self) -> None:
+        if len(self.groups) < 2:
+            raise ValueError("Parallel needs at least two groups; use the group itself otherwise")
+
+    @property
+    def n(self) -> int:
+        return math.prod(g.n for g in self.groups)
+
+    @property
+    def name(self) -> str:
+        return " + ".join(g.name for g in self.groups)
+
+    def split(self, action: int) -> tuple[int, ...]:
+        """The choice in each group, first group first."""
+        out = []
+        for g in reversed(self.groups):
+            out.append(action % g.n)
+            action //= g.n
+        return tuple(reversed(out))
+
+    def join(self, choices: Sequence[int]) -> int:
+        """The action that makes `choices`, one per group."""
+        action = 0
+        for g, c in zip(self.groups, choices, strict=True):
+            action = action * g.n + c
+        return action
+
+    def describe(self, action: int) -> str:
+        return " + ".join(g.describe(c) for g, c in zip(self.groups, self.split(action), strict=True))
+
+
+ActionSpace = Primitive | Modules | Parallel
 
 
 def wheel_labels(levels: Sequence[str] = ("-", "0", "+")) -> tuple[str, ...]:

@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .actions import Primitive
-from .control import Controller, Explorer, Timeouts
+from .activation import Activation
+from .control import Commands, Controller, Explorer, Timeouts
 from .hierarchy import Hierarchy
-from .layer import Layer, WinnerSpace
+from .layer import Layer
 from .spaces import StateSpace
 from .variables import Observation
 
@@ -68,7 +69,7 @@ def assign_modules(layer: Layer, theta_cover: float, min_visits: int) -> list[st
     """Cover every sufficiently visited state of `layer` with modules; returns the growth log."""
     log: list[str] = []
     layer.plan()
-    none = layer.space.none if isinstance(layer.space, WinnerSpace) else -1
+    none = layer.space.none if isinstance(layer.space, Activation) else -1
     visits = layer.model.visits
     for s in np.argsort(-visits, kind="stable"):
         s = int(s)
@@ -122,9 +123,9 @@ class AutoConstruction:
 
     @property
     def progress(self) -> Progress:
-        return Progress(self.steps_done, self._steps_total, self.level, len(self.hierarchy.layers) - 1, self.done)
+        return Progress(self.steps_done, self._steps_total, self.level, len(self.hierarchy.levels) - 1, self.done)
 
-    def act(self, obs: Observation) -> int:
+    def act(self, obs: Observation) -> Commands:
         """The exploring motor command for this control step; builds the level once its budget is spent."""
         if self.done:
             raise RuntimeError("the learning stage is over; run tasks on the hierarchy instead")
@@ -141,7 +142,7 @@ class AutoConstruction:
 
     def _explore(self) -> None:
         layer = self.hierarchy.top
-        self.controller.take_control(layer.level, Explorer(f"explore {layer.id}", layer.actions.n), record=True)
+        self.controller.take_control(layer, Explorer(f"explore {layer.id}", layer.actions.n), record=True)
 
     def _finish_level(self) -> None:
         layer = self.hierarchy.top

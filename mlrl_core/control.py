@@ -1,10 +1,10 @@
 """Behaviour activation flowing down the hierarchy, with actions held as macro actions.
 
-A chain of frames, one per layer from the controlling layer down to the bottom. Each frame holds its action
-(a motor command, or the activation of one lower module) until the layer's state changes, the activated module
-reaches its goal, or a timeout expires. That holding is what lets a grid over image coordinates, where most 33 ms
-steps change nothing, learn a model at all (DESIGN 3.3). The frame that explores records its layer's (macro)
-transitions in the layer's model.
+A tree of frames, from the controlling layer down to the motors. Each frame holds its action (motor commands, the
+activation of one lower module, or one choice per actuator group) until the layer's state changes, the activated
+module reaches its goal, or a timeout expires. That holding is what lets a grid over image coordinates, where most
+33 ms steps change nothing, learn a model at all (DESIGN 3.3). The frame that explores records its layer's (macro)
+transitions.
 
 Above the bottom, a module acting for its goal re-decides on a state change only when the change is progress (its
 goal activation rose). A winner state is an abstraction that hides where inside it the robot stands, so two
@@ -19,12 +19,15 @@ from typing import Protocol
 
 import numpy as np
 
-from .actions import Modules, Primitive
+from .actions import Modules, Parallel, Primitive
 from .hierarchy import Hierarchy
 from .layer import Layer
 from .spaces import LOST
 from .trace import Trace
 from .variables import Observation
+
+Commands = dict[str, int]
+"""Motor commands by actuator, e.g. {"wheels": 8, "paddle": 1}."""
 
 
 class Chooser(Protocol):
@@ -66,7 +69,7 @@ class Greedy:
 
 @dataclass
 class Explorer:
-    """Random behaviour for the learning stage: a random motor command, or a random lower module."""
+    """Random behaviour for the learning stage: random motor commands, or random lower modules."""
 
     label: str
     n_actions: int
@@ -78,19 +81,6 @@ class Explorer:
 def module_chooser(layer: Layer, k: int) -> Greedy:
     """The chooser of module k of `layer`."""
     return Greedy(layer.modules[k].id, layer.values[:, k], layer.q[:, :, k])
-
-
-@dataclass
-class Frame:
-    """One layer's part of the active chain: who chooses there, and the action it holds."""
-
-    layer: Layer
-    chooser: Chooser
-    timeout: int
-    record: bool = False
-    action: int = -1
-    start: int = LOST
-    held: int = 0
 
 
 @dataclass
@@ -110,60 +100,94 @@ class Timeouts:
 
 
 @dataclass
+class Frame:
+    """One layer's part of the active tree: who chooses there, the action it holds, and the frames below."""
+
+    layer: Layer
+    chooser: Chooser
+    timeout: int
+    record: bool = False
+    action: int = -1
+    start: int = LOST
+    held: int = 0
+    children: list[Frame] = field(default_factory=list)
+
+
+def activated(layer: Layer, action: int) -> list[tuple[str, int]]:
+    """The (layer id, module index) pairs that `action` of `layer` activates."""
+    acts = layer.actions
+    pairs = zip(acts.groups, acts.split(action), strict=True) if isinstance(acts, Parallel) else [(acts, action)]
+    return [(g.modules[c].layer_id, g.modules[c].index) for g, c in pairs if isinstance(g, Modules)]
+
+
+@dataclass
 class Controller:
-    """Runs one control step at a time: states up, behaviour activation down, a motor command out."""
+    """Runs one control step at a time: states up, behaviour activation down, motor commands out."""
 
     hierarchy: Hierarchy
     timeouts: Timeouts
     rng: np.random.Generator
     trace: Trace = field(default_factory=Trace)
-    frames: list[Frame] = field(default_factory=list)
-    states: list[int] = field(default_factory=list)
+    root: Frame | None = None
+    states: dict[str, int] = field(default_factory=dict)
     steps: int = 0
+    _whole: dict[int, bool] = field(default_factory=dict)
 
-    def take_control(self, level: int, chooser: Chooser, *, record: bool = False) -> None:
-        """Put `chooser` in charge of the layer at `level` (1 = bottom); the frames below follow its choices."""
-        layer = self.hierarchy.layers[level - 1]
-        self.frames = [Frame(layer, chooser, self.timeouts.for_level(level), record=record)]
-        self.frames += [
-            Frame(low, Explorer("idle", low.actions.n), self.timeouts.for_level(low.level))
-            for low in reversed(self.hierarchy.layers[: level - 1])
-        ]
+    def take_control(self, layer: Layer, chooser: Chooser, *, record: bool = False) -> None:
+        """Put `chooser` in charge of `layer`; the frames below follow its choices."""
+        self.root = Frame(layer, chooser, self.timeouts.for_level(layer.level), record=record)
 
     def interrupt(self) -> None:
         """Drop every held action without recording it, e.g. when the world was reset under the robot."""
-        for f in self.frames:
-            f.action, f.start, f.held = -1, LOST, 0
+        if self.root is not None:
+            self.root.action, self.root.start, self.root.held = -1, LOST, 0
+            self.root.children = []
 
     @property
     def chain(self) -> list[str]:
-        """The active modules, top first."""
-        return [f.chooser.label for f in self.frames]
+        """The active modules, top first (depth first where a parallel action activates several)."""
+        out: list[str] = []
+        stack = [self.root] if self.root is not None else []
+        while stack:
+            f = stack.pop()
+            out.append(f.chooser.label)
+            stack.extend(reversed(f.children))
+        return out
 
-    def act(self, obs: Observation) -> int:
-        """One control step: the motor command to send."""
+    def act(self, obs: Observation) -> Commands:
+        """One control step: the motor commands to send."""
+        if self.root is None:
+            raise RuntimeError("no layer is in control; call take_control first")
         states = self.hierarchy.states(obs)
         self.states = states
-        changed = False
-        for i, f in enumerate(self.frames):
-            s = states[f.layer.level - 1]
-            if changed:
-                f.action, f.start, f.held = -1, LOST, 0
-                changed = False
-            f.held += 1
-            if f.action < 0 or self._moved_on(f, s) or f.held > f.timeout or self._lower_reached(i, states):
-                if f.record and f.action >= 0 and f.start != LOST and s != LOST:
-                    f.layer.model.record(f.start, f.action, s)
-                a = f.chooser.choose(s, self.rng, self._allowed(f, states))
-                changed = a != f.action
-                f.action, f.start, f.held = a, s, 0
-                if changed and i + 1 < len(self.frames):
-                    below = self.frames[i + 1]
-                    below.chooser = module_chooser(below.layer, a)
-        bottom = self.frames[-1]
+        commands: Commands = {}
+        self._run(self.root, states, commands)
         self.steps += 1
-        self.trace.record(self.steps, states, self.chain, bottom.action)
-        return bottom.action
+        self.trace.record(self.steps, states, self.chain, commands)
+        return commands
+
+    def _run(self, f: Frame, states: dict[str, int], commands: Commands) -> None:
+        s = states[f.layer.id]
+        f.held += 1
+        if f.action < 0 or self._moved_on(f, s) or f.held > f.timeout or self._lower_reached(f, states):
+            if f.record and f.action >= 0 and f.start != LOST and s != LOST:
+                f.layer.observe(f.start, f.action, s)
+            a = f.chooser.choose(s, self.rng, self._allowed(f, states))
+            if a != f.action:
+                f.children = [
+                    Frame(low, module_chooser(low, k), self.timeouts.for_level(low.level))
+                    for low, k in ((self.hierarchy.layer(lid), k) for lid, k in activated(f.layer, a))
+                ]
+            f.action, f.start, f.held = a, s, 0
+        acts = f.layer.actions
+        if isinstance(acts, Primitive):
+            commands[acts.actuator] = f.action
+        elif isinstance(acts, Parallel):
+            for g, c in zip(acts.groups, acts.split(f.action), strict=True):
+                if isinstance(g, Primitive):
+                    commands[g.actuator] = c
+        for child in f.children:
+            self._run(child, states, commands)
 
     def _moved_on(self, f: Frame, s: int) -> bool:
         """Whether the frame's state changed in a way that calls for a new decision."""
@@ -173,24 +197,47 @@ class Controller:
             return True
         return bool(f.chooser.values[s] > f.chooser.values[f.start])
 
-    def _allowed(self, f: Frame, states: list[int]) -> np.ndarray | None:
-        """Activating a lower module that already stands in its goal would do nothing, so it is not offered."""
-        if not isinstance(f.layer.actions, Modules):
+    def _allowed(self, f: Frame, states: dict[str, int]) -> np.ndarray | None:
+        """Activating lower modules that already stand in their goals would do nothing, so it is not offered."""
+        acts = f.layer.actions
+        groups = acts.groups if isinstance(acts, Parallel) else (acts,)
+        masks = [self._group_allowed(g, states) for g in groups]
+        if all(m is None for m in masks):
             return None
-        lower = self.hierarchy.layers[f.layer.level - 2]
-        s = states[lower.level - 1]
-        return None if s == LOST else ~lower.goal_mask[s]
+        full = [np.ones(g.n, dtype=bool) if m is None else m for g, m in zip(groups, masks, strict=True)]
+        out = full[0]
+        for m in full[1:]:
+            out = np.logical_and.outer(out, m).ravel()
+        return out
 
-    def _lower_reached(self, i: int, states: list[int]) -> bool:
-        """Whether the module that frame i activates has reached its goal."""
-        f = self.frames[i]
-        if f.action < 0 or not isinstance(f.layer.actions, Modules):
+    def _group_allowed(self, g: Primitive | Modules, states: dict[str, int]) -> np.ndarray | None:
+        if isinstance(g, Primitive):
+            return None
+        first = g.modules[0].layer_id
+        lower = self.hierarchy.layer(first)
+        s = states[first]
+        whole = self._whole.get(id(g))
+        if whole is None:
+            whole = self._whole[id(g)] = g.modules == tuple(lower.modules)
+        if whole:  # all modules of one layer, in order: one row of its goal mask
+            return None if s == LOST else ~lower.goal_mask[s]
+        return np.array([not m.reached(states[m.layer_id]) for m in g.modules])
+
+    def _lower_reached(self, f: Frame, states: dict[str, int]) -> bool:
+        """Whether every module that the frame activates has reached its goal."""
+        if f.action < 0 or not f.children:
             return False
-        lower = self.hierarchy.layers[f.layer.level - 2]
-        return lower.modules[f.action].reached(states[lower.level - 1])
+        pairs = zip(f.children, activated(f.layer, f.action), strict=True)
+        return all(c.layer.modules[k].reached(states[c.layer.id]) for c, (_, k) in pairs)
 
 
-def rest_action(layer: Layer) -> int:
-    """The motor command held once a task's target is reached."""
-    assert isinstance(layer.actions, Primitive)
-    return layer.actions.rest
+def rest_commands(hierarchy: Hierarchy) -> Commands:
+    """The motor commands held once a task's target is reached: each actuator's rest command."""
+    out: Commands = {}
+    for layer in hierarchy.layers:
+        acts = layer.actions
+        groups = acts.groups if isinstance(acts, Parallel) else (acts,)
+        for g in groups:
+            if isinstance(g, Primitive):
+                out.setdefault(g.actuator, g.rest)
+    return out

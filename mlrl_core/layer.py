@@ -1,37 +1,21 @@
 """A layer: modules that share one state space, one action space and one model (S4's definition).
 
-The bottom layer reads its state from the observation; a higher layer's state is the winner among the modules
-of the layer below (S3's stacking). Planning is batched over all modules of the layer.
+A bottom layer reads its state from the observation; a higher layer's state is an `Activation` of the modules of
+the layers below. Values are computed for all modules of a layer at once by its learner.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .actions import Modules, Primitive
+from .actions import ActionSpace
+from .activation import Activation
+from .learners import Learner, ModelBased
 from .model import TransitionModel
 from .module import LearningModule
-from .planning import Plan, value_iteration
-from .spaces import StateSpace
+from .planning import Plan
+from .spaces import LOST, StateSpace
 from .variables import Observation
-
-
-class WinnerSpace:
-    """A higher layer's state: which lower module has the highest goal state activation (S3).
-
-    State k < n_modules means lower module k wins; the last state means no lower module is active at all.
-    """
-
-    def __init__(self, lower: Layer) -> None:
-        self.lower = lower
-        self.n = lower.n_modules + 1
-        self.none = lower.n_modules
-        self.name = f"winner of {lower.id}"
-
-    def describe(self, state: int) -> str:
-        if state == self.none:
-            return f"no module of {self.lower.id} active"
-        return f"{self.lower.modules[state].id} wins"
 
 
 class Layer:
@@ -41,22 +25,33 @@ class Layer:
         self,
         layer_id: str,
         level: int,
-        space: StateSpace | WinnerSpace,
-        actions: Primitive | Modules,
+        space: StateSpace | Activation,
+        actions: ActionSpace,
         *,
         gamma: float,
+        learner: Learner | None = None,
     ) -> None:
+        if not 0.0 < gamma < 1.0:
+            raise ValueError(f"layer {layer_id}: gamma must lie in (0, 1), got {gamma}")
         self.id = layer_id
         self.level = level
         self.space = space
         self.actions = actions
         self.gamma = gamma
+        self.learner: Learner = learner or ModelBased()
         self.model = TransitionModel(space.n, actions.n)
         self.modules: list[LearningModule] = []
         self._goals = np.zeros((space.n, 0), dtype=bool)
         self._plan = Plan(np.zeros((space.n, 0)), np.zeros((space.n, actions.n, 0)), 0)
         self.winner = np.full(space.n, 0, dtype=np.int64)
         self.replans = 0
+        self.stale = 0
+        """Transitions recorded since the last replan."""
+
+    @property
+    def reads_observation(self) -> bool:
+        """A bottom layer (sensors); otherwise the layer reads lower modules' activations."""
+        return not isinstance(self.space, Activation)
 
     @property
     def n_states(self) -> int:
@@ -81,10 +76,14 @@ class Layer:
         """Which states lie in which module's goal, shape (n_states, n_modules)."""
         return self._goals
 
+    def observes(self, state: int) -> bool:
+        """Whether `state` places the layer's object (not LOST, not a "not seen" state)."""
+        return state != LOST and not self.space.is_lost(state)
+
     def state_of(self, obs: Observation) -> int:
         """The bottom layer's state of an observation."""
-        if isinstance(self.space, WinnerSpace):
-            raise TypeError(f"layer {self.id} reads its state from the layer below, not from observations")
+        if isinstance(self.space, Activation):
+            raise TypeError(f"layer {self.id} reads its state from the layers below, not from observations")
         return self.space.index(obs)
 
     def describe(self, state: int) -> str:
@@ -103,24 +102,35 @@ class Layer:
         self._goals = np.hstack([self._goals, column])
         return module
 
+    def observe(self, s: int, a: int, s_next: int) -> None:
+        """Learn from one (macro) transition, for every module of the layer at once."""
+        self.model.record(s, a, s_next)
+        if not self.learner.observe(s, a, s_next, self._goals, self.gamma, self._plan):
+            self.stale += 1
+
+    def refresh(self) -> bool:
+        """Replan once for all modules if data arrived since the last plan; True if it replanned."""
+        if self.stale == 0:
+            return False
+        self.plan()
+        return True
+
     def plan(self) -> Plan:
-        """Replan all modules at once on the current model, warm-started from the last values."""
-        start = self._plan.values
-        if start.shape[1] < self.n_modules:
-            start = np.hstack([start, np.zeros((self.n_states, self.n_modules - start.shape[1]))])
-        self._plan = value_iteration(self.model.probabilities(), self.actions.n, self._goals, self.gamma, start=start)
+        """Replan all modules at once on all experience so far, warm-started from the last values."""
+        self._plan = self.learner.plan(self.model, self._goals, self.gamma, self._plan)
         self.replans += 1
+        self.stale = 0
         values = self._plan.values
         best = values.argmax(axis=1) if self.n_modules else np.zeros(self.n_states, dtype=np.int64)
-        none = self.n_modules
-        self.winner = np.where(values.max(axis=1, initial=0.0) > 0.0, best, none)
+        self.winner = np.where(values.max(axis=1, initial=0.0) > 0.0, best, self.n_modules)
         return self._plan
 
     def plan_goal(self, goal: frozenset[int]) -> tuple[np.ndarray, np.ndarray]:
         """Values and Q for a goal set that is not one of the layer's modules (a task's target)."""
         mask = np.zeros((self.n_states, 1), dtype=bool)
         mask[sorted(goal), 0] = True
-        plan = value_iteration(self.model.probabilities(), self.actions.n, mask, self.gamma)
+        empty = Plan(np.zeros((self.n_states, 0)), np.zeros((self.n_states, self.actions.n, 0)), 0)
+        plan = self.learner.plan(self.model, mask, self.gamma, empty)
         return plan.values[:, 0], plan.q[:, :, 0]
 
     def module_by_goal(self, state: int) -> LearningModule | None:

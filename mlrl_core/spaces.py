@@ -36,6 +36,10 @@ class StateSpace(ABC):
     def variables(self) -> tuple[Variable, ...]:
         """The observation variables this space reads."""
 
+    def is_lost(self, state: int) -> bool:
+        """Whether `state` stands for "the object is not seen" rather than a place."""
+        return state == LOST
+
 
 class Grid(StateSpace):
     """A regular grid over 1 to 3 variables; with `lost=True` an extra last state stands for "not seen"."""
@@ -75,6 +79,9 @@ class Grid(StateSpace):
             s += stride * (0 if k < 0 else b - 1 if k >= b else k)
         return s
 
+    def is_lost(self, state: int) -> bool:
+        return state == LOST or (self.lost and state == self.cells)
+
     def cell(self, state: int) -> tuple[int, ...]:
         """Grid coordinates of a cell state."""
         return tuple((state // stride) % b for b, stride in zip(self.bins, self._strides, strict=True))
@@ -104,5 +111,34 @@ class Union(StateSpace):
         s = self.b.index(obs)
         return LOST if s == LOST else self.a.n + s
 
+    def is_lost(self, state: int) -> bool:
+        if state == LOST:
+            return True
+        return self.a.is_lost(state) if state < self.a.n else self.b.is_lost(state - self.a.n)
+
     def describe(self, state: int) -> str:
         return self.a.describe(state) if state < self.a.n else self.b.describe(state - self.a.n)
+
+
+class Product(StateSpace):
+    """The direct product of two spaces: n = a.n * b.n; lost when either part cannot place the observation."""
+
+    def __init__(self, a: StateSpace, b: StateSpace, *, name: str = "") -> None:
+        self.a, self.b = a, b
+        self.name = name or f"{a.name} x {b.name}"
+        self.n = a.n * b.n
+
+    @property
+    def variables(self) -> tuple[Variable, ...]:
+        return self.a.variables + self.b.variables
+
+    def index(self, obs: Observation) -> int:
+        sa = self.a.index(obs)
+        sb = self.b.index(obs)
+        return LOST if sa == LOST or sb == LOST else sa * self.b.n + sb
+
+    def is_lost(self, state: int) -> bool:
+        return state == LOST or self.a.is_lost(state // self.b.n) or self.b.is_lost(state % self.b.n)
+
+    def describe(self, state: int) -> str:
+        return f"{self.a.describe(state // self.b.n)}; {self.b.describe(state % self.b.n)}"

@@ -1,9 +1,10 @@
 """Task execution from a target situation (S3, S4): an observation read at the goal.
 
 The target is mapped up through the layers. At each layer the module whose goal contains the target state is
-selected; where no module has it, the layer plans a task module on its own model. Execution runs top-down: the
-highest layer not yet in its target state is in control, and once it gets there control passes down a level,
-until the bottom layer brings the robot into the target state itself and holds the rest command.
+selected; where no module has it, the layer plans a task module on its own model. Execution runs top-down along
+the task's path of layers: the highest layer not yet in its target state is in control, and once it gets there
+control passes down a level, until the bottom layer brings the robot into the target state itself and holds the
+rest commands.
 """
 
 from __future__ import annotations
@@ -12,8 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .control import Controller, Greedy, Timeouts, rest_action
+from .actions import Modules
+from .control import Commands, Controller, Greedy, Timeouts, rest_commands
 from .hierarchy import Hierarchy
+from .layer import Layer
 from .spaces import LOST
 from .variables import Observation
 
@@ -22,27 +25,37 @@ from .variables import Observation
 class TaskTarget:
     """A task's target state at one layer and the plan that leads there."""
 
-    level: int
+    layer: Layer
     state: int
     label: str
     values: np.ndarray
     q: np.ndarray
 
 
-def targets_of(hierarchy: Hierarchy, target: Observation) -> list[TaskTarget]:
-    """The task's target at every layer, bottom first."""
+def task_path(hierarchy: Hierarchy) -> list[Layer]:
+    """The layers a task descends through, top first: the top layer, then the layer its modules activate, ..."""
+    path = [hierarchy.top]
+    while isinstance(path[-1].actions, Modules):
+        path.append(hierarchy.layer(path[-1].actions.modules[0].layer_id))
+    return path
+
+
+def targets_of(hierarchy: Hierarchy, target: Observation, path: list[Layer] | None = None) -> list[TaskTarget]:
+    """The task's target at every layer of its path, top first."""
     states = hierarchy.states(target)
-    if states[0] == LOST:
-        raise ValueError("the target observation cannot be placed in the bottom layer's state space")
+    path = path or task_path(hierarchy)
+    if states[path[-1].id] == LOST:
+        raise ValueError(f"the target observation cannot be placed in layer {path[-1].id}'s state space")
     out = []
-    for layer, s in zip(hierarchy.layers, states, strict=True):
+    for layer in path:
+        s = states[layer.id]
         module = layer.module_by_goal(s)
         if module is not None:
             k = module.index
-            out.append(TaskTarget(layer.level, s, module.id, layer.values[:, k], layer.q[:, :, k]))
+            out.append(TaskTarget(layer, s, module.id, layer.values[:, k], layer.q[:, :, k]))
         else:
             values, q = layer.plan_goal(frozenset({s}))
-            out.append(TaskTarget(layer.level, s, f"task@{layer.id}", values, q))
+            out.append(TaskTarget(layer, s, f"task@{layer.id}", values, q))
     return out
 
 
@@ -53,38 +66,40 @@ class TaskRunner:
         self.hierarchy = hierarchy
         self.targets = targets_of(hierarchy, target)
         self.controller = Controller(hierarchy, timeouts, rng)
-        self.level = 0
+        self._rest = rest_commands(hierarchy)
+        self.depth = -1
+        """Index into `targets` of the layer in control; -1 before the first step."""
         self.reached = False
 
     def reset(self) -> None:
         """Start a new episode: control returns to the top."""
-        self.level = 0
+        self.depth = -1
         self.reached = False
         self.controller.trace.clear()
 
     @property
     def chain(self) -> list[str]:
-        return self.controller.chain if not self.reached else [self.targets[0].label]
+        return self.controller.chain if not self.reached else [self.targets[-1].label]
 
-    def act(self, obs: Observation) -> int:
-        """The motor command for this control step."""
+    def act(self, obs: Observation) -> Commands:
+        """The motor commands for this control step."""
         states = self.hierarchy.states(obs)
-        level = self._controlling_level(states)
-        self.reached = level == 0
+        depth = self._controlling(states)
+        self.reached = depth == len(self.targets)
         if self.reached:
             self.controller.states = states
-            self.level = 0
-            return rest_action(self.hierarchy.bottom)
-        if level != self.level:
-            t = self.targets[level - 1]
-            self.controller.take_control(level, Greedy(t.label, t.values, t.q))
-            self.level = level
+            self.depth = -1
+            return dict(self._rest)
+        if depth != self.depth:
+            t = self.targets[depth]
+            self.controller.take_control(t.layer, Greedy(t.label, t.values, t.q))
+            self.depth = depth
         return self.controller.act(obs)
 
-    def _controlling_level(self, states: list[int]) -> int:
-        """Control only descends: the layer in charge stays until it is in its target state (0: all reached)."""
-        top = self.level or len(self.targets)
-        for t in reversed(self.targets[:top]):
-            if states[t.level - 1] != t.state:
-                return t.level
-        return 0
+    def _controlling(self, states: dict[str, int]) -> int:
+        """Control only descends: the layer in charge stays until it is in its target state."""
+        for i in range(max(self.depth, 0), len(self.targets)):
+            t = self.targets[i]
+            if states[t.layer.id] != t.state:
+                return i
+        return len(self.targets)

@@ -16,8 +16,10 @@ class TraceStep:
 
     step: int
     states: tuple[int, ...]
+    """Every layer's state, in the hierarchy's layer order."""
     chain: tuple[str, ...]
-    action: int
+    commands: tuple[tuple[str, int], ...]
+    """The motor commands sent, by actuator."""
 
 
 class Trace:
@@ -26,8 +28,8 @@ class Trace:
     def __init__(self, capacity: int = 20_000) -> None:
         self._steps: deque[TraceStep] = deque(maxlen=capacity)
 
-    def record(self, step: int, states: list[int], chain: list[str], action: int) -> None:
-        self._steps.append(TraceStep(step, tuple(states), tuple(chain), action))
+    def record(self, step: int, states: dict[str, int], chain: list[str], commands: dict[str, int]) -> None:
+        self._steps.append(TraceStep(step, tuple(states.values()), tuple(chain), tuple(commands.items())))
 
     def clear(self) -> None:
         self._steps.clear()

@@ -17,18 +17,24 @@ from gymnasium import spaces
 
 from mlrl_core import Variable
 from scenarios.scenario import Scenario, load_scenario
-from scenarios.tasks import Explore, Pose2D, ScenarioTask, Task
-from scenarios.world.render import render_perspective
-from scenarios.world.robot import N_ACTIONS
+from scenarios.tasks import Explore, Pose2D, ScenarioTask, Task, WorldState
+from scenarios.world.render import render_omni, render_perspective
+from scenarios.world.sensors import NO_PLACEMENT, Placement
 from scenarios.world.variants import WORLD_VARIANTS
 from scenarios.world.world import SoccerWorld
 
 
 class SoccerEnv(gym.Env[np.ndarray, int]):
-    """The PWS robot on the soccer field with 9 wheel actions and logical camera sensors (CONTRACT.md).
+    """The PWS robot on the soccer field with logical camera sensors (CONTRACT.md).
 
-    reset(options={"task": name}) runs one of the scenario's tasks: reward 1 and `terminated` on success, truncated
-    at its time limit. Without a task it is the learning stage: a random pose, no reward, truncated after 5 min.
+    Actions are `Discrete(9)`, `a = 3 * left_level + right_level`; with the S5 kicking device `Discrete(27)`,
+    `a = 9 * paddle_level + wheels` (paddle 0 home, 1 catch, 2 kick), so actions 0-8 are the plain wheel commands
+    with the paddle at home. One flat index keeps every variant's action a single int for the learner's
+    `Primitive` action spaces; `SoccerEnv.split_action` reads it back.
+
+    reset(options={"task": name}) runs one of the scenario's tasks: reward 1 and `terminated` on success,
+    `terminated` without reward on its failure test (e.g. touching the opponent), truncated at its time limit.
+    Without a task it is the learning stage: a random start, no reward, truncated after 5 min.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -45,15 +51,21 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         self.world = SoccerWorld(variant.world)
         """The physics: bodies, poses, scene description (`world.body_poses()`, `world.scene()`)."""
         self.sensors = variant.sensor_rig()
+        self.sensors.noise_std = self.scenario.sensors.noise_std
+        self.sensors.dropout = self.scenario.sensors.dropout
         field = variant.world.field
+        self._has_ball = variant.world.ball is not None
+        self._has_opponent = variant.world.opponent is not None
+        self._has_kicker = variant.world.robot.kicker is not None
         self.tasks: dict[str, ScenarioTask] = {
-            name: ScenarioTask(name, spec, field) for name, spec in self.scenario.tasks.items()
+            name: ScenarioTask(name, spec, field, self._has_ball) for name, spec in self.scenario.tasks.items()
         }
-        self._explore = Explore(field)
+        self._explore = Explore(field, self._has_ball, self._has_opponent)
         self._task: Task = self._explore
         self._default_seed = seed
         self._limits = (field.half_length + max((g.depth for g in field.goals), default=0.0), field.half_width)
-        self.action_space = spaces.Discrete(N_ACTIONS)
+        self.n_actions = variant.world.n_actions
+        self.action_space = spaces.Discrete(self.n_actions)
         low = np.array([v.low for v in self.obs_variables], dtype=np.float32)
         high = np.array([v.high for v in self.obs_variables], dtype=np.float32)
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
@@ -91,21 +103,56 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         else:
             raise ValueError(f"options['task']: unknown task {name!r}; allowed: {sorted(self.tasks)} or None")
         self.world.reset()
-        pose = self._task.start_pose(self.np_random)
-        self.world.set_robot_pose(*pose)
-        return self.sensors.observe(*pose), self._info(pose, False)
+        start = self._task.start(self.np_random)
+        self.world.set_robot_pose(*start.robot)
+        if start.ball is not None:
+            self.world.set_ball_position(*start.ball)
+        if start.opponent:
+            self.world.place_opponent()
+        if self.sensors.noise_std > 0.0 or self.sensors.dropout > 0.0:
+            self.sensors.seed(np.random.default_rng(self.np_random.integers(2**63)))
+        state = self._state(start.robot)
+        return self.sensors.observe(*start.robot, self._placement(state)), self._info(state, False, False)
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """One control period (1/30 s) with `action` = 3 * left_level + right_level."""
+        """One control period (1/30 s); see the class for the action's layout."""
         a = int(action)
-        if not 0 <= a < N_ACTIONS:
-            raise ValueError(f"action must be in [0, {N_ACTIONS}), got {action!r}")
+        if not 0 <= a < self.n_actions:
+            raise ValueError(f"action must be in [0, {self.n_actions}), got {action!r}")
         world = self.world
         world.step(a)
         pose = world.robot_pose()
-        success = self._task.success(pose)
-        truncated = not success and world.steps >= self._task.max_steps
-        return self.sensors.observe(*pose), float(success), success, truncated, self._info(pose, success)
+        if not self._has_ball:  # S3: the robot's pose is the whole state; keep its inner loop lean
+            state = WorldState(pose)
+            success = self._task.success(state)
+            truncated = not success and world.steps >= self._task.max_steps
+            return self.sensors.observe(*pose), float(success), success, truncated, self._info(state, success, False)
+        state = self._state(pose)
+        success = self._task.success(state)
+        failure = not success and self._task.failure(state)
+        truncated = not (success or failure) and world.steps >= self._task.max_steps
+        obs = self.sensors.observe(*pose, self._placement(state))
+        return obs, float(success), success or failure, truncated, self._info(state, success, failure)
+
+    def split_action(self, action: int) -> tuple[int, int]:
+        """(wheel command 0-8, paddle level 0-2) of a flat action; the paddle level is 0 without a kicker."""
+        return (int(action) % 9, int(action) // 9)
+
+    def set_person_command(self, wheels: int) -> None:
+        """A person's wheel command (0-8) for the next step, overriding the learner's or coach's wheels (S6)."""
+        self.world.set_person_command(wheels)
+
+    def _state(self, pose: Pose2D) -> WorldState:
+        w = self.world
+        return WorldState(pose, w.ball_xy() if self._has_ball else None, w.contact)
+
+    def _placement(self, state: WorldState) -> Placement:
+        if not self._has_ball:
+            return NO_PLACEMENT
+        w = self.world
+        opponent = w.opponent_pose() if self._has_opponent and w.opponent_active else None
+        paddle = w.paddle_angle() if self._has_kicker else None
+        return Placement(state.ball, opponent, paddle)
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
         """The perspective camera image when render_mode is "rgb_array"; None otherwise."""
@@ -121,16 +168,28 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         x, y, heading = self.world.robot_pose()
         return render_perspective(self.world.cid, self.sensors.perspective, x, y, heading)
 
+    def render_omni(self) -> np.ndarray:
+        """The omni camera's polar image (240, 240, 3) uint8: a top-down render warped by the mirror model."""
+        x, y, heading = self.world.robot_pose()
+        return render_omni(self.world.cid, self.sensors.omni, self.world.spec.field, x, y, heading)
+
     def observation_at(self, x: float, y: float, heading_rad: float) -> np.ndarray:
-        """The observation the robot would read at this pose. The sensors are analytic in the robot's pose, so the
-        world is not touched at all: every body stays where it is."""
-        return self.sensors.observe(float(x), float(y), float(heading_rad))
+        """The observation the robot would read at this pose, with the ball and opponent where they are now. The
+        sensors are analytic, so the world is not touched at all: every body stays where it is."""
+        state = self._state((float(x), float(y), float(heading_rad)))
+        return self.sensors.observe(float(x), float(y), float(heading_rad), self._placement(state))
 
     def target_observation(self, task: str) -> np.ndarray:
-        """The observation at the target pose of `task` (the paper's target situation)."""
+        """The observation at the target pose of `task` (the paper's target situation), the ball at its target."""
         if task not in self.tasks:
             raise ValueError(f"unknown task {task!r}; allowed: {sorted(self.tasks)}")
-        return self.observation_at(*self.tasks[task].target_pose())
+        pose = self.tasks[task].target_pose()
+        ball = self.tasks[task].spec.target.ball
+        if ball is None or not self._has_ball:
+            return self.observation_at(*pose)
+        state = WorldState(pose, ball)
+        placement = dataclasses.replace(self._placement(state), opponent=None)
+        return self.sensors.observe(*pose, placement)
 
     def set_robot_pose(self, x: float, y: float, heading_rad: float) -> None:
         """Teleport the robot to rest at (x, y) facing `heading_rad` (an intervention); the episode clock runs on."""
@@ -139,8 +198,19 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
             raise ValueError(f"robot pose ({x}, {y}) is off the field: need |x| <= {hx} and |y| <= {hy}")
         self.world.set_robot_pose(float(x), float(y), float(heading_rad))
 
-    def _info(self, pose: Pose2D, success: bool) -> dict[str, Any]:
-        return {"success": success, "robot": pose, "sim_time": self.world.sim_time, "task": self._task.name}
+    def _info(self, state: WorldState, success: bool, failure: bool) -> dict[str, Any]:
+        info: dict[str, Any] = {
+            "success": success,
+            "robot": state.robot,
+            "sim_time": self.world.sim_time,
+            "task": self._task.name,
+        }
+        if self._has_ball:
+            info["ball"] = state.ball
+            info["failure"] = failure
+        if self._has_opponent:
+            info["opponent_contact"] = state.contact
+        return info
 
 
 def with_render_mode(spec: gym.envs.registration.EnvSpec, render_mode: str | None) -> gym.envs.registration.EnvSpec:

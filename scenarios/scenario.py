@@ -17,8 +17,8 @@ from scenarios.world.variants import WORLD_VARIANTS
 
 SCENARIO_DIR = Path(__file__).parent
 
-SCENARIO_NAMES: tuple[str, ...] = ("navigation",)
-"""Scenarios shipped with the lab, one TOML file each in this package; later shooting, kicker, coach."""
+SCENARIO_NAMES: tuple[str, ...] = ("navigation", "shooting", "kicker", "coach")
+"""Scenarios shipped with the lab, one TOML file each in this package, in the paper's order (S3-S6)."""
 
 
 class ScenarioError(ValueError):
@@ -86,12 +86,23 @@ class BottomSpec(_Strict):
     """`union`: the first grid whose sensor observes, else the next (S3's 9x9 x 2 = 162 states)."""
 
 
+class BallStartSpec(_Strict):
+    """Where the ball starts: uniform in x and y (m), at rest."""
+
+    x: Span
+    y: Span
+
+    _check = field_validator("x", "y")(_ordered)
+
+
 class StartSpec(_Strict):
     """Where a task's episodes start: uniform in x and y (m); heading relative to facing the goal, 180 = away."""
 
     x: Span
     y: Span
     heading_deg: Span
+    ball: BallStartSpec | None = None
+    """The ball's start, in worlds with a ball; without it the ball starts anywhere on the field."""
 
     _check = field_validator("x", "y", "heading_deg")(_ordered)
 
@@ -102,14 +113,41 @@ class TargetSpec(_Strict):
     x: float
     y: float
     heading_deg: float
+    ball: tuple[float, float] | None = None
+    """Where the ball is when the target observation is read, in worlds with a ball."""
+
+
+SuccessKind = Literal[
+    "robot_in_front_of_goal", "robot_at_ball", "ball_in_goal", "ball_in_centre_circle", "opponent_contact"
+]
+BALL_KINDS = ("robot_at_ball", "ball_in_goal", "ball_in_centre_circle")
 
 
 class SuccessSpec(_Strict):
-    """The success test, on the world state: the robot near the goal mouth on the field side, facing the goal."""
+    """A test on the world state (never on the sensors).
 
-    kind: Literal["robot_in_front_of_goal"]
-    radius: float = Field(1.0, gt=0.0)
+    - `robot_in_front_of_goal`: the robot within `radius` of the goal mouth on the field side, facing it within
+      `angle_deg`;
+    - `robot_at_ball`: the ball's centre within `radius` (default 0.4 m) of the robot's, within `angle_deg` of
+      its heading: the ball is at the robot's front (chasing the ball, S6);
+    - `ball_in_goal`: the ball's centre past the goal line, between the posts;
+    - `ball_in_centre_circle`: the ball's centre inside the centre circle (`radius`, default the painted one);
+    - `opponent_contact`: the robot touched the opponent during the last step (a failure test, in S6).
+    """
+
+    kind: SuccessKind
+    radius: float | None = Field(None, gt=0.0)
+    """robot_in_front_of_goal: default 1.0 m; robot_at_ball: 0.4 m; ball_in_centre_circle: the painted circle."""
     angle_deg: float = Field(30.0, gt=0.0, le=180.0)
+
+
+class SensorNoiseSpec(_Strict):
+    """Degraded sensing, to study robustness: applies to every seen centroid, each step."""
+
+    noise_std: float = Field(0.0, ge=0.0, le=0.2)
+    """Standard deviation of Gaussian noise added to each centroid coordinate (image fractions)."""
+    dropout: float = Field(0.0, ge=0.0, lt=1.0)
+    """Probability that an object in view reads as unseen in one camera at one step."""
 
 
 class TaskSpec(_Strict):
@@ -122,6 +160,10 @@ class TaskSpec(_Strict):
     start: StartSpec
     target: TargetSpec
     success: SuccessSpec
+    failure: SuccessSpec | None = None
+    """A test that ends the episode unsuccessfully when it holds, e.g. touching the opponent (S6)."""
+    opponent: bool = False
+    """Whether the opponent plays in this task (worlds with one); otherwise it waits off the field."""
     time_limit_s: float = Field(60.0, gt=0.0)
     """Episodes are truncated after this much simulated time."""
 
@@ -139,6 +181,7 @@ class Scenario(_Strict):
     learning: Learning
     hierarchy: HierarchySpec = HierarchySpec()
     bottom: BottomSpec
+    sensors: SensorNoiseSpec = SensorNoiseSpec()
     tasks: dict[str, TaskSpec] = Field(min_length=1)
 
     @field_validator("world")
@@ -171,7 +214,27 @@ class Scenario(_Strict):
                     )
             if abs(task.target.x) > hx or abs(task.target.y) > hy:
                 raise ValueError(f"tasks.{tname}.target: ({task.target.x}, {task.target.y}) is off the field")
+            self._fits_bodies(tname, task, variant.world.ball is not None, variant.world.opponent is not None)
+            if task.start.ball is not None:
+                for axis, (lo, hi), limit in (("x", task.start.ball.x, hx), ("y", task.start.ball.y, hy)):
+                    if lo < -limit or hi > limit:
+                        raise ValueError(
+                            f"tasks.{tname}.start.ball.{axis}: [{lo}, {hi}] leaves the field, "
+                            f"allowed within [{-limit}, {limit}]"
+                        )
         return self
+
+    def _fits_bodies(self, tname: str, task: TaskSpec, has_ball: bool, has_opponent: bool) -> None:
+        tests = [("success", task.success)] + ([("failure", task.failure)] if task.failure is not None else [])
+        for key, test in tests:
+            if test.kind in BALL_KINDS and not has_ball:
+                raise ValueError(f"tasks.{tname}.{key}.kind: {test.kind!r} needs a ball; world {self.world!r} has none")
+            if test.kind == "opponent_contact" and not has_opponent:
+                raise ValueError(f"tasks.{tname}.{key}.kind: 'opponent_contact' needs a world with an opponent")
+        if not has_ball and (task.start.ball is not None or task.target.ball is not None):
+            raise ValueError(f"tasks.{tname}: start.ball and target.ball need a ball; world {self.world!r} has none")
+        if task.opponent and not has_opponent:
+            raise ValueError(f"tasks.{tname}.opponent: world {self.world!r} has no opponent")
 
 
 def parse_scenario(data: dict[str, Any], source: str) -> Scenario:

@@ -37,6 +37,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     commands.add_parser("list", help="list the scenarios, one line each")
+
+    bench = commands.add_parser("bench", help="measure world, sensing, learning and rendering throughput")
+    bench.add_argument("--json", action="store_true", help="print the figures as one JSON object on the last line")
+    bench.add_argument("--steps", type=int, default=20_000, help="control steps per throughput measurement")
     return parser
 
 
@@ -103,6 +107,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "list":
         return list_scenarios()
+    if args.command == "bench":
+        import json
+
+        from server import bench
+
+        figures = bench.run(args.steps)
+        print(bench.summary(figures), flush=True)
+        if args.json:
+            print(json.dumps(figures))
+        return 0
     if args.scenario not in scenarios.SCENARIO_NAMES:
         parser.error(f"--scenario: unknown scenario {args.scenario!r}; allowed: {', '.join(scenarios.SCENARIO_NAMES)}")
     settings = Settings(

@@ -16,6 +16,8 @@ from mlrl_core import AutoConstruction, TaskRunner
 from scenarios.recipe import bottom_space, construction_config, wheel_actions
 from scenarios.scenario import Scenario
 
+WHEELS = wheel_actions().actuator
+
 
 class Experiment:
     """A scenario's world, its automatic construction (S3) and, once built, task runs on the hierarchy."""
@@ -62,7 +64,7 @@ class Experiment:
         obs = self._obs
         taken = 0
         while taken < max_steps and not builder.done:
-            a = builder.act(obs)
+            a = builder.act(obs)[WHEELS]
             raw, _, terminated, truncated, _ = env.step(a)
             obs = world.named(raw)
             taken += 1
@@ -71,7 +73,7 @@ class Experiment:
                 obs = world.named(raw)
                 builder.interrupt()
         self._obs = obs
-        self._last_action = builder.controller.frames[-1].action if builder.controller.frames else -1
+        self._last_action = a if taken else self._last_action
         return taken
 
     def task_names(self) -> list[str]:
@@ -94,7 +96,7 @@ class Experiment:
         """One control step of the running episode; the result once it has ended."""
         if self._runner is None:
             raise RuntimeError("no episode is running; call start_episode first")
-        a = self._runner.act(self._obs)
+        a = self._runner.act(self._obs)[WHEELS]
         self._last_action = a
         raw, _, terminated, truncated, info = self.env.step(a)
         self._obs = self.world.named(raw)
@@ -119,13 +121,10 @@ class Experiment:
         controller = self._runner.controller if self._runner is not None else self.builder.controller
         states = self.hierarchy.states(self._obs)
         chain = self._runner.chain if self._runner is not None else controller.chain
-        layers = self.hierarchy.layers
         return {
             "g": self.hierarchy.activations(states),
             "chain": chain,
-            "states": {
-                layer.id: layer.describe(s) if s >= 0 else "not placed" for layer, s in zip(layers, states, strict=True)
-            },
+            "states": self.hierarchy.describe_states(states),
             "action": self._last_action,
         }
 

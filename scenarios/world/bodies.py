@@ -45,3 +45,29 @@ def create_static_bodies(parts: list[Part], cid: int) -> dict[str, int]:
             physicsClientId=cid,
         )
     return ids
+
+
+def visual_shape_array(parts: list[Part], cid: int) -> int:
+    """One visual shape holding several box and cylinder parts, each at its pose in the link frame."""
+    boxes = [p.shape == "box" for p in parts]
+    return pb.createVisualShapeArray(
+        shapeTypes=[pb.GEOM_BOX if b else pb.GEOM_CYLINDER for b in boxes],
+        halfExtents=[p.half_extents if b else (0, 0, 0) for p, b in zip(parts, boxes, strict=True)],
+        radii=[0 if b else p.size[0] for p, b in zip(parts, boxes, strict=True)],
+        lengths=[0 if b else p.size[2] for p, b in zip(parts, boxes, strict=True)],
+        rgbaColors=[(*p.color, 1.0) for p in parts],
+        visualFramePositions=[p.position for p in parts],
+        visualFrameOrientations=[p.quaternion for p in parts],
+        physicsClientId=cid,
+    )
+
+
+def box_collision_array(parts: list[Part], cid: int) -> int:
+    """One collision shape made of several boxes, each at its pose in the link frame."""
+    return pb.createCollisionShapeArray(
+        shapeTypes=[pb.GEOM_BOX] * len(parts),
+        halfExtents=[p.half_extents for p in parts],
+        collisionFramePositions=[p.position for p in parts],
+        collisionFrameOrientations=[p.quaternion for p in parts],
+        physicsClientId=cid,
+    )

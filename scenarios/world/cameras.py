@@ -14,6 +14,7 @@ the right and y down, or None when the object is not seen.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,30 +90,40 @@ class PerspectiveCamera:
         # Image area of a small patch is f^2 * A * n.(c - p) / Z^3; fold f^2 (in image fractions) into the areas.
         return PerspectiveTarget(np.ascontiguousarray(lhs), surfaces.areas * self.kx * self.ky, (cx, cy), radius)
 
-    def centroid(self, target: PerspectiveTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
+    def centroid(
+        self, target: PerspectiveTarget, x: float, y: float, heading: float, occluders: Sequence[Occluder] = ()
+    ) -> tuple[float, float] | None:
         """The image centroid of the part of `target` in view from robot pose (x, y, heading), or None.
 
         Same answer as `project`, but a target wholly beside the field of view is rejected in a few microseconds,
         which is most steps of a random walk.
         """
-        ch, sh = math.cos(heading), math.sin(heading)
-        ex, ey = x + self.mount[0] * ch - self.mount[1] * sh, y + self.mount[0] * sh + self.mount[1] * ch
-        dx, dy = target.centre[0] - ex, target.centre[1] - ey
-        dist = math.hypot(dx, dy)
-        if dist > target.radius:
-            off = abs(math.remainder(math.atan2(dy, dx) - heading, math.tau))
-            if off > self._half_azimuth + math.asin(target.radius / dist):
-                return None
-        return self.project(target, x, y, heading)
+        if not self.in_view(target, x, y, heading, target.centre):
+            return None
+        return self.project(target, x, y, heading, occluders)
 
-    def project(self, target: PerspectiveTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
+    def project(
+        self,
+        target: PerspectiveTarget,
+        x: float,
+        y: float,
+        heading: float,
+        occluders: Sequence[Occluder] = (),
+    ) -> tuple[float, float] | None:
         """The image centroid of the part of `target` in view, computed over every surface point.
 
         Each surface point counts with its area in the image; points on faces turned away from the camera, behind
-        it or outside the image count zero. Nothing is hidden behind other boxes: the goal's parts are thin and all
-        of one colour, and the rendered centroid still agrees to within a few hundredths of the image.
+        it, outside the image or behind one of `occluders` count zero. The target's own boxes do not hide each
+        other: the goal's parts are thin and all of one colour, and the rendered centroid still agrees to within a
+        few hundredths of the image.
         """
         eye, rot = self.frame(x, y, heading)
+        return self.project_frame(target, eye, rot, occluders)
+
+    def project_frame(
+        self, target: PerspectiveTarget, eye: np.ndarray, rot: np.ndarray, occluders: Sequence[Occluder] = ()
+    ) -> tuple[float, float] | None:
+        """`project` from a camera eye (3,) and rotation (3, 3) given in the target's own frame."""
         rhs = np.zeros((8, 4))
         rhs[0:3, 0:3] = rot.T
         rhs[7, 0:3] = -(rot @ eye)
@@ -124,11 +135,76 @@ class PerspectiveCamera:
         u = cam[:, 0] * inv
         v = cam[:, 1] * inv
         keep = (cam[:, 3] > 0.0) & (z > self.spec.near) & (np.abs(u) <= self._u_max) & (np.abs(v) <= self._v_max)
+        for occ in occluders:
+            keep &= ~occ.hides(cam[:, 0:3])
         w = target.areas * cam[:, 3] * (inv * inv * inv) * keep
         total = w.sum()
         if total < self._min_area:
             return None
         return (0.5 + self.kx * float(w @ u) / total, 0.5 + self.ky * float(w @ v) / total)
+
+    def frame_in(self, x: float, y: float, heading: float, pose: tuple[float, float, float]) -> tuple:
+        """The camera's eye and rotation expressed in the frame of a body at planar `pose` (x, y, yaw)."""
+        eye, rot = self.frame(x, y, heading)
+        ox, oy, oh = pose
+        c, s = math.cos(oh), math.sin(oh)
+        dx, dy = eye[0] - ox, eye[1] - oy
+        eye_local = np.array((c * dx + s * dy, -s * dx + c * dy, eye[2]))
+        yaw = np.array(((c, -s, 0.0), (s, c, 0.0), (0.0, 0.0, 1.0)))
+        return eye_local, rot @ yaw
+
+    def in_view(self, target: PerspectiveTarget, x: float, y: float, heading: float, centre: tuple) -> bool:
+        """The quick test of `centroid`: False when a circle round `centre` (world x, y) lies wholly beside the view."""
+        ch, sh = math.cos(heading), math.sin(heading)
+        ex, ey = x + self.mount[0] * ch - self.mount[1] * sh, y + self.mount[0] * sh + self.mount[1] * ch
+        dx, dy = centre[0] - ex, centre[1] - ey
+        dist = math.hypot(dx, dy)
+        if dist > target.radius:
+            off = abs(math.remainder(math.atan2(dy, dx) - heading, math.tau))
+            if off > self._half_azimuth + math.asin(target.radius / dist):
+                return False
+        return True
+
+
+class Occluder:
+    """Something opaque that can stand between the camera and an object: it hides the points behind it."""
+
+    def hides(self, pts: np.ndarray) -> np.ndarray:
+        """Bool (N,): which camera-frame points (N, 3) are hidden from the camera's optical centre."""
+        raise NotImplementedError
+
+
+class SphereOccluder(Occluder):
+    """A ball in the camera frame: a point is hidden when the ray to it passes through the ball before it."""
+
+    def __init__(self, centre: np.ndarray, radius: float) -> None:
+        self.c = centre
+        self.r2 = radius * radius
+        self.cc = float(centre @ centre)
+
+    def hides(self, pts: np.ndarray) -> np.ndarray:
+        pc = pts @ self.c
+        pp = np.einsum("ij,ij->i", pts, pts)
+        # Closest approach of the ray 0 -> p to the centre lies between the eye and the point, within the radius.
+        return (pc > 0.0) & (pc < pp) & (self.cc * pp - pc * pc < self.r2 * pp)
+
+
+class BoxOccluder(Occluder):
+    """An oriented box in the camera frame (centre, unit axes as rows, half extents), tested by slabs."""
+
+    def __init__(self, centre: np.ndarray, axes: np.ndarray, half: np.ndarray) -> None:
+        self.c = axes @ centre  # centre along each box axis
+        self.axes = axes
+        self.half = half
+
+    def hides(self, pts: np.ndarray) -> np.ndarray:
+        d = pts @ self.axes.T  # (N, 3): the ray direction's component on each axis, the ray being t * p, t in [0, 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1 = (self.c - self.half) / d
+            t2 = (self.c + self.half) / d
+        lo = np.nan_to_num(np.minimum(t1, t2), nan=-np.inf).max(axis=1)
+        hi = np.nan_to_num(np.maximum(t1, t2), nan=np.inf).min(axis=1)
+        return (lo < hi) & (hi > 0.0) & (lo < 0.999)
 
 
 @dataclass(frozen=True)

@@ -7,9 +7,10 @@ into the mouth but not through the back. Later variants add a yellow goal at -x 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
-from scenarios.world.parts import BLUE, GREEN, WHITE, Part, Vec3, box_between
+from scenarios.world.parts import BLUE, GREEN, WHITE, Part, Vec3, box_between, yaw_quaternion
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,8 @@ class FieldSpec:
     wall_thickness: float = 0.05
     line_width: float = 0.05
     carpet_margin: float = 0.3
+    centre_circle_radius: float = 0.0
+    """Radius of the painted centre circle (m); 0 paints none (the S3 field has only the halfway line)."""
     goals: tuple[GoalSpec, ...] = field(default_factory=lambda: (GoalSpec("blue"),))
 
     @property
@@ -98,6 +101,15 @@ class FieldSpec:
         }
         for name, ((x0, y0), (x1, y1)) in lines.items():
             parts.append(box_between(name, (x0, y0, z[0]), (x1, y1, z[1]), WHITE, collide=False))
+        r = self.centre_circle_radius
+        if r > 0.0:
+            n = 32  # segments of the circle, each a short box tangent to it
+            chord = 2 * r * math.sin(math.pi / n) + lw / 2
+            for i in range(n):
+                a = (i + 0.5) * 2 * math.pi / n
+                pos = (r * math.cos(a), r * math.sin(a), z[1] / 2)
+                size = (lw, chord, z[1])
+                parts.append(Part(f"line_circle_{i}", "box", size, WHITE, pos, yaw_quaternion(a), collide=False))
         return parts
 
     def _walls(self) -> list[Part]:

@@ -20,6 +20,10 @@ GREEN = (0.12, 0.50, 0.16)
 WHITE = (0.92, 0.92, 0.92)
 GREY = (0.35, 0.35, 0.38)
 BLACK = (0.08, 0.08, 0.08)
+YELLOW = (0.90, 0.80, 0.05)
+ORANGE = (1.00, 0.45, 0.00)
+PURPLE = (0.55, 0.10, 0.60)
+"""The opponent's body colour: no other object on the field is purple, so a colour blob finds it."""
 
 
 @dataclass(frozen=True)

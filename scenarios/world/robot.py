@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import pybullet as pb
 
-from scenarios.world.bodies import collision_shape, visual_shape
+from scenarios.world.bodies import box_collision_array, collision_shape, visual_shape, visual_shape_array
+from scenarios.world.kicker import KickerSpec
 from scenarios.world.parts import BLACK, GREY, IDENTITY, WHITE, Part, Quat, Vec3, yaw_quaternion
 
 N_ACTIONS = 9
@@ -50,6 +51,10 @@ class RobotSpec:
     It stands above the 0.5 m goal: from 0.3 m the goal straddles the horizon and its centroid barely moves."""
     omni_height: float = 0.45
     """Top of the omni camera's mirror (drawn only; the mirror model uses ground distance)."""
+    body_color: tuple[float, float, float] = GREY
+    """The opponent is purple, so the cameras can tell it by colour."""
+    kicker: KickerSpec | None = None
+    """The S5 kicking device in front, or None."""
 
     @property
     def base_height(self) -> float:
@@ -80,9 +85,9 @@ class RobotSpec:
         omni_h = self.omni_height - self.base_height - top
         wheel = (self.wheel_radius, self.wheel_radius, self.wheel_width)
         caster = (self.caster_radius,) * 3
-        return {
+        groups = {
             "base": [
-                Part("robot_body", "box", self.body_size, GREY, (0.0, 0.0, 0.0)),
+                Part("robot_body", "box", self.body_size, self.body_color, (0.0, 0.0, 0.0)),
                 Part("robot_mast", "box", (0.03, 0.03, mast_h), BLACK, (cam_x - 0.05, 0.0, top + mast_h / 2)),
                 # The camera box ends just behind the optical centre, so the camera never sees its own housing.
                 Part("robot_camera", "box", (0.05, 0.06, 0.04), BLACK, (cam_x - 0.035, 0.0, cam_local_z)),
@@ -97,12 +102,17 @@ class RobotSpec:
             "caster_front": [Part("robot_caster_front", "sphere", caster, WHITE, (self.caster_offset, 0, caster_z))],
             "caster_back": [Part("robot_caster_back", "sphere", caster, WHITE, (-self.caster_offset, 0, caster_z))],
         }
+        if self.kicker is not None:
+            groups["base"].append(self.kicker.guide_part(self.body_size[0] / 2, self.base_height))
+            groups["paddle"] = self.kicker.paddle_parts(self.base_height)
+        return groups
 
 
 class Robot:
     """The robot's pybullet body: build it, command its wheels, read and set its planar pose."""
 
     LEFT, RIGHT = 0, 1  # joint indices of the wheels
+    PADDLE = 4  # joint index of the kicking device, when there is one
 
     def __init__(self, spec: RobotSpec, cid: int) -> None:
         self.spec = spec
@@ -111,40 +121,49 @@ class Robot:
         self._speeds = [spec.wheel_speeds(a) for a in range(N_ACTIONS)]
         self._forces = (spec.wheel_torque, spec.wheel_torque)
         self._action = -1
+        self._paddle = -1
         self.command(STOP)
+        if spec.kicker is not None:
+            self.command_paddle(0)
 
     def _build(self) -> int:
-        cid, parts = self.cid, self.spec.parts()
+        cid, parts, s = self.cid, self.spec.parts(), self.spec
         base = parts["base"]
-        base_vis = pb.createVisualShapeArray(
-            shapeTypes=[pb.GEOM_BOX, pb.GEOM_BOX, pb.GEOM_BOX, pb.GEOM_CYLINDER],
-            halfExtents=[base[0].half_extents, base[1].half_extents, base[2].half_extents, (0, 0, 0)],
-            radii=[0, 0, 0, base[3].size[0]],
-            lengths=[0, 0, 0, base[3].size[2]],
-            rgbaColors=[(*p.color, 1.0) for p in base],
-            visualFramePositions=[p.position for p in base],
-            visualFrameOrientations=[p.quaternion for p in base],
-            physicsClientId=cid,
-        )
         links = [parts[k][0] for k in ("wheel_left", "wheel_right", "caster_front", "caster_back")]
         # A link frame sits at the part's position; its shapes carry only the rotation.
         shaped = [Part(p.name, p.shape, p.size, p.color, (0.0, 0.0, 0.0), p.quaternion) for p in links]
-        s = self.spec
+        masses = [s.wheel_mass, s.wheel_mass, 0.05, 0.05]
+        collisions = [collision_shape(p, cid, local=True) for p in shaped]
+        visuals = [visual_shape(p, cid, local=True) for p in shaped]
+        positions = [p.position for p in links]
+        joints = [pb.JOINT_REVOLUTE, pb.JOINT_REVOLUTE, pb.JOINT_FIXED, pb.JOINT_FIXED]
+        axes = [(0.0, 1.0, 0.0)] * 4
+        solid = [p for p in base if p.shape == "box" and p.name != "robot_camera" and p.name != "robot_mast"]
+        base_collision = collision_shape(base[0], cid) if len(solid) == 1 else box_collision_array(solid, cid)
+        if s.kicker is not None:
+            paddle = parts["paddle"]
+            masses.append(s.kicker.mass)
+            collisions.append(box_collision_array(paddle, cid))
+            visuals.append(visual_shape_array(paddle, cid))
+            positions.append(s.kicker.hinge_local(s.base_height))
+            joints.append(pb.JOINT_REVOLUTE)
+            axes.append((0.0, 0.0, 1.0))
+        n = len(masses)
         body = pb.createMultiBody(
             baseMass=s.body_mass,
-            baseCollisionShapeIndex=collision_shape(base[0], cid),
-            baseVisualShapeIndex=base_vis,
+            baseCollisionShapeIndex=base_collision,
+            baseVisualShapeIndex=visual_shape_array(base, cid),
             basePosition=(0.0, 0.0, s.base_height),
-            linkMasses=[s.wheel_mass, s.wheel_mass, 0.05, 0.05],
-            linkCollisionShapeIndices=[collision_shape(p, cid, local=True) for p in shaped],
-            linkVisualShapeIndices=[visual_shape(p, cid, local=True) for p in shaped],
-            linkPositions=[p.position for p in links],
-            linkOrientations=[IDENTITY] * 4,
-            linkInertialFramePositions=[(0.0, 0.0, 0.0)] * 4,
-            linkInertialFrameOrientations=[IDENTITY] * 4,
-            linkParentIndices=[0] * 4,
-            linkJointTypes=[pb.JOINT_REVOLUTE, pb.JOINT_REVOLUTE, pb.JOINT_FIXED, pb.JOINT_FIXED],
-            linkJointAxis=[(0.0, 1.0, 0.0)] * 4,
+            linkMasses=masses,
+            linkCollisionShapeIndices=collisions,
+            linkVisualShapeIndices=visuals,
+            linkPositions=positions,
+            linkOrientations=[IDENTITY] * n,
+            linkInertialFramePositions=[(0.0, 0.0, 0.0)] * n,
+            linkInertialFrameOrientations=[IDENTITY] * n,
+            linkParentIndices=[0] * n,
+            linkJointTypes=joints,
+            linkJointAxis=axes,
             physicsClientId=cid,
         )
         pb.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0, physicsClientId=cid)
@@ -183,3 +202,30 @@ class Robot:
             pb.resetJointState(body, joint, 0.0, 0.0, physicsClientId=cid)
         self._action = -1
         self.command(STOP)
+        if self.spec.kicker is not None:
+            pb.resetJointState(body, self.PADDLE, self.spec.kicker.angles[0], 0.0, physicsClientId=cid)
+            self._paddle = -1
+            self.command_paddle(0)
+
+    def command_paddle(self, level: int) -> None:
+        """Drive the kicking device towards the angle of `level` (0 home, 1 catch, 2 kick) with its servo."""
+        k = self.spec.kicker
+        if k is None:
+            raise ValueError("this robot has no kicking device")
+        if level == self._paddle:
+            return
+        pb.setJointMotorControl2(
+            self.body,
+            self.PADDLE,
+            pb.POSITION_CONTROL,
+            targetPosition=k.angles[level],
+            force=k.torques[level],
+            maxVelocity=k.speeds[level],
+            positionGain=k.gains[level],
+            physicsClientId=self.cid,
+        )
+        self._paddle = level
+
+    def paddle_angle(self) -> float:
+        """The kicking device's joint angle (rad), 0 at home."""
+        return float(pb.getJointState(self.body, self.PADDLE, physicsClientId=self.cid)[0])

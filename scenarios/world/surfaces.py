@@ -64,3 +64,14 @@ def box_surfaces(parts: list[Part], spacing: float, skip_ground: bool = True) ->
 def _require_axis_aligned_box(part: Part) -> None:
     if part.shape != "box" or part.quaternion != IDENTITY:
         raise ValueError(f"part {part.name!r}: only axis-aligned boxes can be sampled")
+
+
+def sphere_surfaces(radius: float, centre: tuple[float, float, float], n: int) -> Surfaces:
+    """`n` points spread evenly over a sphere (a Fibonacci lattice), each standing for an equal share of its area."""
+    i = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * i / n
+    ring = np.sqrt(1.0 - z * z)
+    phi = i * math.pi * (3.0 - math.sqrt(5.0))  # the golden angle, so no two points line up
+    normals = np.column_stack([ring * np.cos(phi), ring * np.sin(phi), z])
+    points = np.asarray(centre) + normals * (radius + _LIFT)
+    return Surfaces(points, normals, np.full(n, 4.0 * math.pi * radius * radius / n))

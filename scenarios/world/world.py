@@ -11,10 +11,12 @@ from dataclasses import dataclass
 
 import pybullet as pb
 
+from scenarios.world.ball import Ball, BallSpec
 from scenarios.world.bodies import create_static_bodies
 from scenarios.world.field import FieldSpec
-from scenarios.world.parts import quaternion_yaw
-from scenarios.world.robot import Robot, RobotSpec
+from scenarios.world.opponent import GuardPolicy, OpponentSpec
+from scenarios.world.parts import quaternion_yaw, wrap_angle
+from scenarios.world.robot import N_ACTIONS, STOP, Robot, RobotSpec
 
 Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
 
@@ -31,6 +33,9 @@ class PhysicsSpec:
     control steps/s against 5,500 at 8 substeps, with top speed, acceleration and turn rate within 1% of 16."""
     solver_iterations: int = 10
     carpet_friction: float = 1.0
+    wall_restitution: float = 0.0
+    """Bounce of walls and goals; pybullet multiplies it by the ball's. The robots have none, so only the ball
+    bounces, and worlds without a ball keep 0."""
 
 
 @dataclass(frozen=True)
@@ -40,6 +45,13 @@ class WorldSpec:
     field: FieldSpec = dataclasses.field(default_factory=FieldSpec)
     robot: RobotSpec = dataclasses.field(default_factory=RobotSpec)
     physics: PhysicsSpec = dataclasses.field(default_factory=PhysicsSpec)
+    ball: BallSpec | None = None
+    opponent: OpponentSpec | None = None
+
+    @property
+    def n_actions(self) -> int:
+        """Discrete actions: the 9 wheel commands, times the 3 paddle levels when the robot has a kicker."""
+        return N_ACTIONS * (3 if self.robot.kicker is not None else 1)
 
 
 class SoccerWorld:
@@ -61,24 +73,120 @@ class SoccerWorld:
         self._static_parts = spec.field.parts()
         self.static_bodies = create_static_bodies(self._static_parts, cid)
         pb.changeDynamics(self.static_bodies["carpet"], -1, lateralFriction=ph.carpet_friction, physicsClientId=cid)
+        if ph.wall_restitution > 0.0:
+            for name, body in self.static_bodies.items():
+                if name.startswith(("wall_", "goal_")):
+                    pb.changeDynamics(body, -1, restitution=ph.wall_restitution, physicsClientId=cid)
         self.robot = Robot(spec.robot, cid)
         self.bodies: dict[str, int] = {"robot": self.robot.body}
         """Movable bodies by name (what `body_poses` reports)."""
+        self.ball = Ball(spec.ball, cid) if spec.ball is not None else None
+        if self.ball is not None:
+            self.bodies["ball"] = self.ball.body
+        self.opponent: Robot | None = None
+        self.guard: GuardPolicy | None = None
+        self.opponent_active = False
+        """False while the opponent is parked off the field (tasks without one)."""
+        if spec.opponent is not None:
+            self.opponent = Robot(spec.opponent.robot, cid)
+            self.bodies["opponent"] = self.opponent.body
+            self.guard = GuardPolicy(spec.opponent, spec.field.mouth_centre(spec.field.goal(spec.opponent.goal)))
+        self.contact = False
+        """Whether the robot touched the opponent during the last step."""
+        self._person: int | None = None
         self.steps = 0
+        # Nothing may overlap in the saved state, or the first episode would start from different contacts.
+        if self.ball is not None:
+            self.ball.set_position(0.0, spec.field.half_width / 2)
+        if self.opponent is not None:
+            self.park_opponent()
         self._initial_state = pb.saveState(physicsClientId=cid)
 
     # -- stepping ---------------------------------------------------------------------------------------------
     def step(self, action: int) -> None:
-        """Apply `action` to the wheels and advance one control period."""
-        self.robot.command(action)
+        """Apply `action` and advance one control period: `action % 9` drives the wheels and, with a kicker,
+        `action // 9` is the paddle level. A wheel command set by `set_person_command` replaces this step's."""
+        if self._person is not None:
+            action = action - action % N_ACTIONS + self._person
+            self._person = None
+        if self.spec.robot.kicker is None:
+            self.robot.command(action)
+        else:
+            self.robot.command(action % N_ACTIONS)
+            self.robot.command_paddle(action // N_ACTIONS)
+        if self.opponent is not None and self.opponent_active:
+            assert self.guard is not None and self.ball is not None
+            self.opponent.command(self.guard.act(self.opponent_pose(), self.ball_xy()))
         pb.stepSimulation(physicsClientId=self.cid)
+        if self.opponent is not None:
+            self.contact = bool(pb.getContactPoints(self.robot.body, self.opponent.body, physicsClientId=self.cid))
         self.steps += 1
+
+    def set_person_command(self, wheels: int) -> None:
+        """The wheel command (0-8) a person chose for the next step; it overrides the learner's or coach's wheels
+        for that one step, so a browser can drive demonstrations (S6)."""
+        if not 0 <= wheels < N_ACTIONS:
+            raise ValueError(f"wheel command must be in [0, {N_ACTIONS}), got {wheels!r}")
+        self._person = int(wheels)
 
     def reset(self) -> None:
         """Return every body to the state just after construction, so history cannot leak into a new episode."""
         pb.restoreState(self._initial_state, physicsClientId=self.cid)
+        if self.ball is not None:
+            self._forget_contacts()
         self.robot.set_pose(0.0, 0.0, 0.0)
+        if self.opponent is not None:
+            self.park_opponent()
+        self.contact = False
+        self._person = None
         self.steps = 0
+
+    def _forget_contacts(self) -> None:
+        """Drop every cached contact of the movable bodies. restoreState keeps Bullet's contact caches, whose
+        warm-start impulses would carry the last episode into the next; taking the bodies out of collision for
+        one detection pass destroys them. (Navigation's lone robot never showed the leak; it is left as tuned.)"""
+        cid = self.cid
+        links = [(b, link) for b in self.bodies.values() for link in range(-1, pb.getNumJoints(b, physicsClientId=cid))]
+        for b, link in links:
+            pb.setCollisionFilterGroupMask(b, link, 0, 0, physicsClientId=cid)
+        pb.performCollisionDetection(physicsClientId=cid)
+        for b, link in links:
+            pb.setCollisionFilterGroupMask(b, link, 1, -1, physicsClientId=cid)
+
+    # -- the ball and the opponent --------------------------------------------------------------------------
+    def ball_xy(self) -> tuple[float, float]:
+        """The ball centre on the ground plane."""
+        assert self.ball is not None, "this world has no ball"
+        x, y, _ = self.ball.position()
+        return (x, y)
+
+    def set_ball_position(self, x: float, y: float) -> None:
+        """Put the ball at rest at (x, y)."""
+        assert self.ball is not None, "this world has no ball"
+        self.ball.set_position(x, y)
+
+    def opponent_pose(self) -> tuple[float, float, float]:
+        """The opponent's planar pose (x, y, heading)."""
+        assert self.opponent is not None, "this world has no opponent"
+        (x, y, _), q = pb.getBasePositionAndOrientation(self.opponent.body, physicsClientId=self.cid)
+        return (x, y, quaternion_yaw(q))
+
+    def place_opponent(self) -> None:
+        """Bring the opponent into play at its guard point for the ball's current position."""
+        assert self.opponent is not None and self.guard is not None and self.ball is not None
+        self.opponent.set_pose(*self.guard.start_pose(self.ball_xy()))
+        self.opponent_active = True
+
+    def park_opponent(self) -> None:
+        """Take the opponent out of play: it waits behind the end wall."""
+        assert self.opponent is not None and self.spec.opponent is not None
+        self.opponent.set_pose(*self.spec.opponent.parking)
+        self.opponent.command(STOP)
+        self.opponent_active = False
+
+    def paddle_angle(self) -> float:
+        """The kicking device's angle (rad), 0 at home."""
+        return self.robot.paddle_angle()
 
     @property
     def sim_time(self) -> float:
@@ -102,14 +210,21 @@ class SoccerWorld:
         for name, body in self.bodies.items():
             pos, q = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
             out[name] = (tuple(pos), tuple(q))  # type: ignore[assignment]
+        if self.spec.robot.kicker is not None:
+            link = pb.getLinkState(self.robot.body, Robot.PADDLE, physicsClientId=cid)
+            out["paddle"] = (tuple(link[4]), tuple(link[5]))  # type: ignore[assignment]
         return out
 
     def set_body_poses(self, poses: dict[str, Pose]) -> None:
         """Move bodies to the given poses (velocities zeroed), e.g. to mirror another process's world for drawing."""
-        unknown = sorted(set(poses) - set(self.bodies))
+        movable = set(self.bodies) | ({"paddle"} if self.spec.robot.kicker is not None else set())
+        unknown = sorted(set(poses) - movable)
         if unknown:
-            raise KeyError(f"unknown bodies {unknown}; this world has {sorted(self.bodies)}")
+            raise KeyError(f"unknown bodies {unknown}; this world has {sorted(movable)}")
         for name, (pos, q) in poses.items():
+            if name == "paddle":
+                self._set_paddle_from(poses)
+                continue
             body = self.bodies[name]
             pb.resetBasePositionAndOrientation(body, pos, q, physicsClientId=self.cid)
             pb.resetBaseVelocity(body, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), physicsClientId=self.cid)
@@ -117,9 +232,25 @@ class SoccerWorld:
     def scene(self) -> list[dict[str, object]]:
         """A static description of everything to draw, so a viewer needs no pybullet (see CONTRACT)."""
         entries = [p.scene_entry(None) for p in self._static_parts]
-        for group in self.spec.robot.parts().values():
-            entries.extend(p.scene_entry("robot") for p in group)
+        for link, group in self.spec.robot.parts().items():
+            body = "paddle" if link == "paddle" else "robot"
+            entries.extend(p.scene_entry(body) for p in group)
+        if self.spec.ball is not None:
+            entries.append(self.spec.ball.part().scene_entry("ball"))
+        if self.spec.opponent is not None:
+            for group in self.spec.opponent.robot.parts().values():
+                entries.extend(
+                    dataclasses.replace(p, name="opponent" + p.name[5:]).scene_entry("opponent") for p in group
+                )
         return entries
+
+    def _set_paddle_from(self, poses: dict[str, Pose]) -> None:
+        """Set the paddle joint so its link lands at the pose given (a mirrored world only needs the angle)."""
+        rq = poses.get("robot", (None, pb.getBasePositionAndOrientation(self.robot.body, physicsClientId=self.cid)[1]))[
+            1
+        ]
+        angle = wrap_angle(quaternion_yaw(poses["paddle"][1]) - quaternion_yaw(rq))
+        pb.resetJointState(self.robot.body, Robot.PADDLE, angle, 0.0, physicsClientId=self.cid)
 
     def close(self) -> None:
         """Disconnect the client; safe to call twice."""

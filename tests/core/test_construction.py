@@ -73,11 +73,11 @@ def test_control_descends_from_the_top(rooms) -> None:
     levels = []
     while world.pos != target:
         obs = world.step(runner.act(obs))
-        levels.append(runner.level)
+        levels.append(runner.targets[runner.depth].layer.level)
     top = len(builder.hierarchy.layers)
     assert levels[0] == top
     assert levels == sorted(levels, reverse=True)
-    assert runner.act(obs) == world.actions().rest and runner.reached
+    assert runner.act(obs) == {"move": world.actions().rest} and runner.reached
 
 
 def test_same_seed_same_hierarchy() -> None:

@@ -14,7 +14,7 @@ def held_lengths(min_hold: int) -> list[int]:
     config = ConstructionConfig(steps=(10_000,), hold_timeout=8, min_hold=min_hold)
     builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
     obs = world.reset((0, 0))
-    frame = builder.controller.frames[-1]
+    frame = builder.controller.root
     runs, last_start = [], None
     for _ in range(400):
         obs = world.step(builder.act(obs))

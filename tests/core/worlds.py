@@ -41,8 +41,8 @@ class RoomsWorld:
         self.pos = pos if pos is not None else self.free[int(self.rng.integers(len(self.free)))]
         return self.observe()
 
-    def step(self, a: int) -> dict[str, float]:
-        dx, dy = MOVES[a]
+    def step(self, commands: dict[str, int]) -> dict[str, float]:
+        dx, dy = MOVES[commands["move"]]
         nxt = (self.pos[0] + dx, self.pos[1] + dy)
         if 0 <= nxt[0] < self.size and 0 <= nxt[1] < self.size and nxt not in self.walls:
             self.pos = nxt

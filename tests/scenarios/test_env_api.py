@@ -41,9 +41,9 @@ def test_spaces_and_variables(env: SoccerEnv) -> None:
 
 
 def test_registry_names_and_errors() -> None:
-    assert scenarios.SCENARIO_NAMES == ("navigation",)
-    assert [s.name for s in scenarios.list_scenarios()] == ["navigation"]
-    with pytest.raises(scenarios.ScenarioError, match=r"unknown scenario 'nope'; allowed: \['navigation'\]"):
+    assert scenarios.SCENARIO_NAMES == ("navigation", "shooting", "kicker", "coach")
+    assert [s.name for s in scenarios.list_scenarios()] == ["navigation", "shooting", "kicker", "coach"]
+    with pytest.raises(scenarios.ScenarioError, match=r"unknown scenario 'nope'; allowed: \['navigation', 'shoot"):
         scenarios.make_env("nope")
     assert issubclass(scenarios.ScenarioError, ValueError)
 

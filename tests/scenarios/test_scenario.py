@@ -61,7 +61,10 @@ def _error(mutate: Mutation) -> str:
     [
         (lambda d: d["hierarchy"].update(kind="manual"), "hierarchy.kind: Input should be 'auto' (got 'manual')"),
         (lambda d: d.update(section="S9"), "section: Input should be 'S3', 'S4', 'S5' or 'S6'"),
-        (lambda d: d.update(world="moon"), "world: unknown world 'moon'; allowed: ['navigation']"),
+        (
+            lambda d: d.update(world="moon"),
+            "world: unknown world 'moon'; allowed: ['coach', 'kicker', 'navigation', 'shooting']",
+        ),
         (lambda d: d["bottom"].update(combine="sum"), "bottom.combine: Input should be 'union'"),
         (lambda d: d["hierarchy"].update(gamma=1.5), "hierarchy.gamma: Input should be less than 1"),
         (lambda d: d["learning"].update(steps=[100, -5]), "learning.steps: every budget must be a positive"),
@@ -73,7 +76,7 @@ def _error(mutate: Mutation) -> str:
         ),
         (
             lambda d: d["tasks"]["reach_goal_front"]["success"].update(kind="score"),
-            "tasks.reach_goal_front.success.kind: Input should be 'robot_in_front_of_goal'",
+            "tasks.reach_goal_front.success.kind: Input should be 'robot_in_front_of_goal', 'robot_at_ball'",
         ),
         (
             lambda d: d["tasks"]["reach_goal_front"]["start"].update(x=[-1.0, -2.6]),
@@ -108,3 +111,61 @@ def test_scenario_is_frozen() -> None:
     s = scenarios.load_scenario("navigation")
     with pytest.raises(Exception, match="frozen"):
         s.name = "other"  # type: ignore[misc]
+
+
+def test_ball_scenarios_load_with_their_worlds_and_tests() -> None:
+    got = {s.name: (s.section, s.world, sorted(s.tasks)) for s in scenarios.list_scenarios()[1:]}
+    assert got == {
+        "shooting": ("S4", "shooting", ["shoot"]),
+        "kicker": ("S5", "kicker", ["ball_to_centre", "shoot"]),
+        "coach": ("S6", "coach", ["chase_ball", "shoot", "shoot_past_opponent"]),
+    }
+    past = scenarios.load_scenario("coach").tasks["shoot_past_opponent"]
+    assert (past.opponent, past.success.kind, past.failure and past.failure.kind) == (
+        True,
+        "ball_in_goal",
+        "opponent_contact",
+    )
+    assert scenarios.load_scenario("kicker").tasks["ball_to_centre"].success.kind == "ball_in_centre_circle"
+
+
+def _coach_raw() -> dict[str, Any]:
+    return tomllib.loads((SCENARIO_DIR / "coach.toml").read_text())
+
+
+@pytest.mark.parametrize(
+    ("source", "mutate", "expected"),
+    [
+        (
+            _raw,
+            lambda d: d["tasks"]["reach_goal_front"]["success"].update(kind="ball_in_goal"),
+            "tasks.reach_goal_front.success.kind: 'ball_in_goal' needs a ball; world 'navigation' has none",
+        ),
+        (
+            _raw,
+            lambda d: d["tasks"]["reach_goal_front"].update(opponent=True),
+            "tasks.reach_goal_front.opponent: world 'navigation' has no opponent",
+        ),
+        (
+            _coach_raw,
+            lambda d: d["tasks"]["shoot"]["start"]["ball"].update(x=[-0.5, 3.5]),
+            "tasks.shoot.start.ball.x: [-0.5, 3.5] leaves the field, allowed within [-3.0, 3.0]",
+        ),
+        (
+            _coach_raw,
+            lambda d: d.update(sensors={"noise_std": 0.5}),
+            "sensors.noise_std: Input should be less than or equal to 0.2",
+        ),
+        (
+            _coach_raw,
+            lambda d: d.update(sensors={"dropout": 0.1, "blur": 2}),
+            "sensors.blur: Extra inputs are not permitted",
+        ),
+    ],
+)
+def test_bad_ball_world_field_is_named(source: Callable[[], dict[str, Any]], mutate: Mutation, expected: str) -> None:
+    data = copy.deepcopy(source())
+    mutate(data)
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario(data, "test.toml")
+    assert expected in str(e.value)

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 import scenarios
-from scenarios.tasks import ScenarioTask
+from scenarios.tasks import ScenarioTask, WorldState
 from scenarios.world.field import FieldSpec
 
 
@@ -32,10 +33,50 @@ def task() -> ScenarioTask:
     ],
 )
 def test_robot_in_front_of_goal(task: ScenarioTask, pose: tuple[float, float, float], ok: bool) -> None:
-    assert task.success(pose) is ok
+    assert task.success(WorldState(pose)) is ok
 
 
 def test_target_pose_passes_its_own_test(task: ScenarioTask) -> None:
     assert task.target_pose() == (2.65, 0.0, 0.0)
-    assert task.success(task.target_pose())
+    assert task.success(WorldState(task.target_pose()))
     assert task.max_steps == 1800
+
+
+def _task(scenario: str, name: str) -> ScenarioTask:
+    from scenarios.world.variants import WORLD_VARIANTS
+
+    s = scenarios.load_scenario(scenario)
+    return ScenarioTask(name, s.tasks[name], WORLD_VARIANTS[s.world].world.field, has_ball=True)
+
+
+@pytest.mark.parametrize(
+    ("ball", "ok"),
+    [((3.2, 0.0), True), ((3.05, 0.55), True), ((2.95, 0.0), False), ((3.2, 0.7), False), ((-3.2, 0.0), False)],
+)
+def test_ball_in_goal(ball: tuple[float, float], ok: bool) -> None:
+    assert _task("coach", "shoot").success(WorldState((0.0, 0.0, 0.0), ball)) is ok
+
+
+@pytest.mark.parametrize(("ball", "ok"), [((0.0, 0.0), True), ((0.3, -0.35), True), ((0.4, 0.35), False)])
+def test_ball_in_centre_circle(ball: tuple[float, float], ok: bool) -> None:
+    assert _task("kicker", "ball_to_centre").success(WorldState((2.0, 0.0, 0.0), ball)) is ok
+
+
+@pytest.mark.parametrize(
+    ("robot", "ok"),
+    [((0.0, 0.0, 0.0), True), ((0.0, 0.0, 0.6), False), ((-0.2, 0.0, 0.0), False), ((0.0, 0.0, 0.4), True)],
+)
+def test_robot_at_ball(robot: tuple[float, float, float], ok: bool) -> None:
+    assert _task("coach", "chase_ball").success(WorldState(robot, (0.3, 0.0))) is ok
+
+
+def test_opponent_contact_fails_the_task_and_ball_starts_clear_of_the_robot() -> None:
+    task = _task("coach", "shoot_past_opponent")
+    assert task.failure(WorldState((0.0, 0.0, 0.0), (1.0, 0.0), contact=True))
+    assert not task.failure(WorldState((0.0, 0.0, 0.0), (1.0, 0.0), contact=False))
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        start = task.start(rng)
+        assert start.opponent and start.ball is not None
+        assert math.dist(start.robot[:2], start.ball) >= 0.5
+        assert -0.5 <= start.ball[0] <= 0.5

@@ -1,0 +1,176 @@
+"""`mlrl-lab bench`: the performance figures of DESIGN §6, measured side by side in one run.
+
+- `physics_only_steps_per_s`: the S5 (`kicker`) world stepped with random actions, no sensing.
+- `learning_steps_per_s`: the same world with its logical sensors and S3's learner (the automatic construction's
+  bottom layer on the goal's perspective and omni centroids) choosing the actions.
+- `pipeline_ratio`: the second over the first.
+- `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
+  of one core that both at 10 Hz cost.
+- `s3_stage_216k_wall_s`: S3's two-hour learning stage (216,000 control steps) on both cores: two processes each
+  explore half, then their bottom-layer models are merged (`TransitionModel.merge`) and the modules assigned.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import time
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+import scenarios
+from mlrl_core import AutoConstruction, TransitionModel, assign_modules
+from scenarios.recipe import bottom_space, construction_config, wheel_actions
+
+S5 = "kicker"
+S3 = "navigation"
+S3_STAGE_STEPS = 216_000
+NEVER = 10**9  # a level budget that is never spent, so only exploration is measured
+WHEELS = wheel_actions().actuator
+
+
+def physics_only(steps: int, seed: int = 0) -> float:
+    """Control steps per second of the S5 world with random actions and no sensing."""
+    env = scenarios.make_env(S5, seed=seed)
+    env.reset(seed=seed)
+    actions = np.random.default_rng(seed).integers(0, env.action_space.n, steps).tolist()
+    world = env.world
+    t = time.perf_counter()
+    for a in actions:
+        world.step(a)
+    rate = steps / (time.perf_counter() - t)
+    env.close()
+    return rate
+
+
+def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruction:
+    s = scenarios.load_scenario(scenario)
+    config = replace(construction_config(s), steps=(NEVER,))
+    return AutoConstruction(bottom_space(s, env.variables), wheel_actions(), config, np.random.default_rng(seed))
+
+
+def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
+    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
+    env = scenarios.make_env(scenario, seed=seed)
+    builder = _builder(env, scenario, seed)
+    obs = env.named(env.reset(seed=seed)[0])
+    t = time.perf_counter()
+    for _ in range(steps):
+        raw, _, terminated, truncated, _ = env.step(builder.act(obs)[WHEELS])
+        obs = env.named(raw)
+        if terminated or truncated:
+            obs = env.named(env.reset()[0])
+            builder.interrupt()
+    rate = steps / (time.perf_counter() - t)
+    env.close()
+    return rate, builder
+
+
+def learning(steps: int, seed: int = 0) -> float:
+    """Control steps per second of the S5 world with sensing and the S3 learner on the goal's variables."""
+    return explore(S5, steps, seed)[0]
+
+
+def sensing_cost_us(samples: int = 5000, seed: int = 0) -> float:
+    """Microseconds per observation of the S5 world's sensors, at random poses with the ball on the field."""
+    env = scenarios.make_env(S5, seed=seed)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    poses = np.column_stack([rng.uniform(-2.6, 2.6, samples), rng.uniform(-1.6, 1.6, samples)])
+    heads = rng.uniform(-np.pi, np.pi, samples)
+    t = time.perf_counter()
+    for (x, y), h in zip(poses.tolist(), heads.tolist(), strict=True):
+        env.observation_at(x, y, h)
+    cost = (time.perf_counter() - t) / samples * 1e6
+    env.close()
+    return cost
+
+
+def render_rate(seconds: float = 2.0) -> tuple[float, float]:
+    """(images per second rendering perspective and omni alternately, share of a core for both at 10 Hz)."""
+    env = scenarios.make_env("coach", seed=0)
+    env.reset(seed=0)
+    n, spent = 0, 0.0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        t = time.perf_counter()
+        env.render_perspective()
+        env.render_omni()
+        spent += time.perf_counter() - t
+        n += 2
+        env.step(int(env.action_space.sample()))
+    env.close()
+    per_pair = spent / (n / 2)
+    return n / spent, 10 * per_pair
+
+
+def _explore_half(args: tuple[int, int]) -> tuple[TransitionModel, float]:
+    steps, seed = args
+    rate, builder = explore(S3, steps, seed)
+    return builder.hierarchy.layers[0].model, rate
+
+
+def s3_stage_two_cores(steps: int = S3_STAGE_STEPS, seed: int = 0) -> dict[str, Any]:
+    """Wall time of S3's learning stage split over two processes, merged, and covered with modules."""
+    t = time.perf_counter()
+    with mp.get_context("spawn").Pool(2) as pool:
+        (model_a, rate_a), (model_b, rate_b) = pool.map(
+            _explore_half, [(steps // 2, seed), (steps - steps // 2, seed + 1)]
+        )
+    explored = time.perf_counter() - t
+    env = scenarios.make_env(S3, seed=seed)
+    layer = _builder(env, S3, seed).hierarchy.layers[0]
+    env.close()
+    layer.model.merge(model_a)
+    layer.model.merge(model_b)
+    h = scenarios.load_scenario(S3).hierarchy
+    log = assign_modules(layer, h.theta_cover, h.min_visits)
+    return {
+        "s3_stage_216k_wall_s": time.perf_counter() - t,
+        "s3_stage_explore_wall_s": explored,
+        "s3_stage_steps_per_s_per_process": [rate_a, rate_b],
+        "s3_stage_transitions": int(layer.model.total),
+        "s3_stage_bottom_modules": len(log),
+    }
+
+
+def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any]:
+    """Every figure, physics and learning measured back to back in this process."""
+    physics = physics_only(steps)
+    learn = learning(steps)
+    images, share = render_rate()
+    out: dict[str, Any] = {
+        "physics_only_steps_per_s": round(physics, 1),
+        "learning_steps_per_s": round(learn, 1),
+        "pipeline_ratio": round(learn / physics, 3),
+        "sensing_us_per_step": round(sensing_cost_us(), 1),
+        "render_images_per_s": round(images, 1),
+        "render_core_share_10hz": round(share, 3),
+        "steps_measured": steps,
+    }
+    out.update({k: (round(v, 2) if isinstance(v, float) else v) for k, v in s3_stage_two_cores(stage_steps).items()})
+    if isinstance(out["s3_stage_steps_per_s_per_process"], list):
+        out["s3_stage_steps_per_s_per_process"] = [round(r, 1) for r in out["s3_stage_steps_per_s_per_process"]]
+    out["targets_met"] = {
+        "pipeline_ratio>=0.9": out["pipeline_ratio"] >= 0.9,
+        "learning_steps_per_s>=1500": out["learning_steps_per_s"] >= 1500,
+        "s3_stage_216k<=60s": out["s3_stage_216k_wall_s"] <= 60.0,
+        "render_10hz<=30%_core": out["render_core_share_10hz"] <= 0.30,
+    }
+    return out
+
+
+def summary(r: dict[str, Any]) -> str:
+    """The figures for a person."""
+    lines = [
+        f"S5 world, physics only:         {r['physics_only_steps_per_s']:>9.0f} steps/s",
+        f"S5 world, sensing + S3 learner: {r['learning_steps_per_s']:>9.0f} steps/s  "
+        f"(ratio {r['pipeline_ratio']:.2f}; sensing {r['sensing_us_per_step']:.0f} us/step)",
+        f"viewer images:                  {r['render_images_per_s']:>9.1f} images/s  "
+        f"(both at 10 Hz: {100 * r['render_core_share_10hz']:.0f}% of a core)",
+        f"S3 stage, {S3_STAGE_STEPS} steps, 2 cores:  {r['s3_stage_216k_wall_s']:>6.1f} s wall "
+        f"({r['s3_stage_bottom_modules']} bottom modules)",
+    ]
+    lines += [f"  target {k}: {'met' if ok else 'NOT met'}" for k, ok in r["targets_met"].items()]
+    return "\n".join(lines)
