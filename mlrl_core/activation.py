@@ -3,7 +3,7 @@
 The chapter names the approaches; the concrete maps are ours (DESIGN 3.4):
 - `winner`: which module of one lower layer has the highest g. S3's stacking: "the upper module recognises the
   state which corresponds to the lower module as the goal state".
-- `pattern`: every g of a few lower modules quantised into `levels` steps (2: binary at 0.5), as in S5.
+- `pattern`: every g of a few lower modules quantised into `levels` steps, or thresholded to binary (S5).
 - `multiplicative`: the product of the winners of independent layers, e.g. ball-perspective x goal-perspective.
 - `complementary`: layers that see one object through different sensors; the winner is taken over the modules of
   whichever layers observe it now, so the state survives when one sensor loses the object (S4).
@@ -30,7 +30,16 @@ MAX_PATTERN_STATES = 1 << 20
 class Activation:
     """The state space of a higher layer over the goal state activations of `sources`' modules."""
 
-    def __init__(self, sources: Sequence[Layer], mode: Mode = "winner", *, levels: int = 2, name: str = "") -> None:
+    def __init__(
+        self,
+        sources: Sequence[Layer],
+        mode: Mode = "winner",
+        *,
+        levels: int = 2,
+        threshold: float | None = None,
+        name: str = "",
+    ) -> None:
+        """`levels` and `threshold` shape a pattern: g in `levels` equal steps, or 1 where g >= `threshold`."""
         if mode not in MODES:
             raise ValueError(f"Activation mode must be one of {MODES}, got {mode!r}")
         if not sources:
@@ -39,9 +48,14 @@ class Activation:
             raise ValueError(f"winner reads one layer; use multiplicative or complementary for {len(sources)}")
         if any(src.n_modules == 0 for src in sources):
             raise ValueError(f"source layers {[s.id for s in sources if s.n_modules == 0]} have no modules yet")
+        if threshold is not None:
+            if mode != "pattern" or not 0.0 < threshold <= 1.0:
+                raise ValueError(f"threshold makes a binary pattern and must lie in (0, 1], got {threshold} ({mode})")
+            levels = 2
         self.sources = tuple(sources)
         self.mode = mode
         self.levels = levels
+        self.threshold = threshold
         counts = [src.n_modules for src in self.sources]
         if mode == "winner":
             self.n = counts[0] + 1
@@ -96,8 +110,12 @@ class Activation:
         for src in self.sources:
             s = states[src.id]
             row = src.values[s] if src.observes(s) else np.zeros(src.n_modules)
-            for g in row:
-                out = out * self.levels + min(self.levels - 1, int(g * self.levels))
+            if self.threshold is not None:
+                for g in row:
+                    out = out * 2 + (1 if g >= self.threshold else 0)
+            else:
+                for g in row:
+                    out = out * self.levels + min(self.levels - 1, int(g * self.levels))
         return out
 
     def describe(self, state: int) -> str:

@@ -140,6 +140,10 @@ class AutoConstruction:
         """The world was reset: drop held actions so no transition spans the reset."""
         self.controller.interrupt()
 
+    def conclude(self, obs: Observation) -> None:
+        """The episode ended in `obs`: count the transitions that lead there, then drop held actions."""
+        self.controller.conclude(obs)
+
     def _explore(self) -> None:
         layer = self.hierarchy.top
         self.controller.take_control(layer, Explorer(f"explore {layer.id}", layer.actions.n), record=True)

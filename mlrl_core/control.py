@@ -130,6 +130,8 @@ class Controller:
     trace: Trace = field(default_factory=Trace)
     root: Frame | None = None
     states: dict[str, int] = field(default_factory=dict)
+    commands: Commands = field(default_factory=dict)
+    """The motor commands of the last step."""
     steps: int = 0
     _whole: dict[int, bool] = field(default_factory=dict)
 
@@ -142,6 +144,18 @@ class Controller:
         if self.root is not None:
             self.root.action, self.root.start, self.root.held = -1, LOST, 0
             self.root.children = []
+
+    def conclude(self, obs: Observation) -> None:
+        """The episode ended in `obs` (a goal, a hole): record the held transitions that end there, then drop them."""
+        states = self.hierarchy.states(obs)
+        stack = [self.root] if self.root is not None else []
+        while stack:
+            f = stack.pop()
+            s = states[f.layer.id]
+            if f.record and f.action >= 0 and f.start != LOST and s != LOST and s != f.start:
+                f.layer.observe(f.start, f.action, s)
+            stack.extend(f.children)
+        self.interrupt()
 
     @property
     def chain(self) -> list[str]:
@@ -162,6 +176,7 @@ class Controller:
         self.states = states
         commands: Commands = {}
         self._run(self.root, states, commands)
+        self.commands = commands
         self.steps += 1
         self.trace.record(self.steps, states, self.chain, commands)
         return commands
@@ -198,30 +213,31 @@ class Controller:
         return bool(f.chooser.values[s] > f.chooser.values[f.start])
 
     def _allowed(self, f: Frame, states: dict[str, int]) -> np.ndarray | None:
-        """Activating lower modules that already stand in their goals would do nothing, so it is not offered."""
+        """Activating lower modules that all stand in their goals already would do nothing, so it is not offered."""
         acts = f.layer.actions
         groups = acts.groups if isinstance(acts, Parallel) else (acts,)
-        masks = [self._group_allowed(g, states) for g in groups]
-        if all(m is None for m in masks):
+        reached = [self._group_reached(g, states) for g in groups]
+        if all(r is None for r in reached):
             return None
-        full = [np.ones(g.n, dtype=bool) if m is None else m for g, m in zip(groups, masks, strict=True)]
+        full = [np.zeros(g.n, dtype=bool) if r is None else r for g, r in zip(groups, reached, strict=True)]
         out = full[0]
-        for m in full[1:]:
-            out = np.logical_and.outer(out, m).ravel()
-        return out
+        for r in full[1:]:
+            out = np.logical_and.outer(out, r).ravel()
+        return ~out
 
-    def _group_allowed(self, g: Primitive | Modules, states: dict[str, int]) -> np.ndarray | None:
+    def _group_reached(self, g: Primitive | Modules, states: dict[str, int]) -> np.ndarray | None:
+        """Which of a group's modules stand in their goal now; None for motor commands, which always do something."""
         if isinstance(g, Primitive):
             return None
         first = g.modules[0].layer_id
         lower = self.hierarchy.layer(first)
-        s = states[first]
         whole = self._whole.get(id(g))
         if whole is None:
             whole = self._whole[id(g)] = g.modules == tuple(lower.modules)
         if whole:  # all modules of one layer, in order: one row of its goal mask
-            return None if s == LOST else ~lower.goal_mask[s]
-        return np.array([not m.reached(states[m.layer_id]) for m in g.modules])
+            s = states[first]
+            return np.zeros(g.n, dtype=bool) if s == LOST else lower.goal_mask[s]
+        return np.array([m.reached(states[m.layer_id]) for m in g.modules])
 
     def _lower_reached(self, f: Frame, states: dict[str, int]) -> bool:
         """Whether every module that the frame activates has reached its goal."""
@@ -241,3 +257,39 @@ def rest_commands(hierarchy: Hierarchy) -> Commands:
             if isinstance(g, Primitive):
                 out.setdefault(g.actuator, g.rest)
     return out
+
+
+@dataclass
+class Recorder:
+    """Counts a layer's own macro transitions while something else drives its actuator (DESIGN 3.3).
+
+    Where several layers share one actuator, or a random explorer drives all actuators at once, each layer records
+    its transitions under the command that was held, from one change of its own state to the next.
+    """
+
+    layer: Layer
+    timeout: int
+    min_hold: int = 1
+    _start: int = LOST
+    _action: int = -1
+    _held: int = 0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.layer.actions, Primitive):
+            raise TypeError(f"layer {self.layer.id} acts through modules; only motor layers are recorded this way")
+
+    def step(self, state: int, commands: Commands) -> None:
+        """Call once per control step with the layer's state before `commands` are sent."""
+        a = commands[self.layer.actions.actuator]  # type: ignore[union-attr]
+        self._held += 1
+        ended = self._action >= 0 and (
+            a != self._action or self._held > self.timeout or (state != self._start and self._held >= self.min_hold)
+        )
+        if ended and self._start != LOST and state != LOST:
+            self.layer.observe(self._start, self._action, state)
+        if ended or self._action < 0:
+            self._start, self._action, self._held = state, a, 0
+
+    def interrupt(self) -> None:
+        """Forget the held command, e.g. after a reset."""
+        self._start, self._action, self._held = LOST, -1, 0

@@ -62,8 +62,8 @@ class QLearning:
 
     def observe(self, s: int, a: int, s_next: int, goals: np.ndarray, gamma: float, plan: Plan) -> bool:
         self.transitions.append((s, a, s_next))
-        if goals.shape[1] == 0:
-            return True
+        if plan.q.shape[2] != goals.shape[1]:
+            return False  # modules were added since the last plan: a replan replays everything for them
         self._update(plan.q, s, a, s_next, goals, gamma)
         row = plan.q[s].max(axis=0)
         plan.values[s] = np.where(goals[s], 1.0, row)
@@ -80,8 +80,8 @@ class QLearning:
         return Plan(values=values, q=q, sweeps=self.replay_sweeps)
 
     def _update(self, q: np.ndarray, s: int, a: int, s_next: int, goals: np.ndarray, gamma: float) -> None:
-        # Reward 1 on arriving in a module's goal, which is absorbing: the target is 1 there.
-        target = np.where(goals[s_next], 1.0, gamma * q[s_next].max(axis=0))
+        # The same values as the model-based planner: V = 1 on the (absorbing) goal, Q(s, a) = gamma * V(s').
+        target = gamma * np.where(goals[s_next], 1.0, q[s_next].max(axis=0))
         q[s, a] += self.alpha * (target - q[s, a])
 
 

@@ -41,7 +41,11 @@ def task_path(hierarchy: Hierarchy) -> list[Layer]:
 
 
 def targets_of(hierarchy: Hierarchy, target: Observation, path: list[Layer] | None = None) -> list[TaskTarget]:
-    """The task's target at every layer of its path, top first."""
+    """The task's target at every layer of its path where the target can be placed, top first.
+
+    A layer above may not place it: at a terminal state no lower module is active, so the winner reads "none",
+    and such a layer cannot lead there; control then starts lower down.
+    """
     states = hierarchy.states(target)
     path = path or task_path(hierarchy)
     if states[path[-1].id] == LOST:
@@ -49,6 +53,8 @@ def targets_of(hierarchy: Hierarchy, target: Observation, path: list[Layer] | No
     out = []
     for layer in path:
         s = states[layer.id]
+        if layer is not path[-1] and not layer.observes(s):
+            continue
         module = layer.module_by_goal(s)
         if module is not None:
             k = module.index

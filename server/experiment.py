@@ -6,13 +6,13 @@ what `snapshot` returns.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 import scenarios
-from mlrl_core import AutoConstruction, TaskRunner
+from mlrl_core import AutoConstruction, Hierarchy, Observation, TaskRunner
+from mlrl_core.adapter import EnvDriver
 from scenarios.recipe import bottom_space, construction_config, wheel_actions
 from scenarios.scenario import Scenario
 
@@ -34,14 +34,13 @@ class Experiment:
             self.config,
             np.random.default_rng(seed),
         )
-        obs, _ = self.env.reset(seed=seed)
-        self._obs = self.world.named(obs)
+        self.driver = EnvDriver(self.env, self.world.named, lambda commands: commands[WHEELS])
+        self.driver.reset(seed=seed)
         self._runner: TaskRunner | None = None
         self._episode_steps = 0
-        self._last_action = -1
 
     @property
-    def hierarchy(self):  # type: ignore[no-untyped-def]
+    def hierarchy(self) -> Hierarchy:
         return self.builder.hierarchy
 
     @property
@@ -58,23 +57,14 @@ class Experiment:
             "levels_built": p.levels_built,
         }
 
+    @property
+    def _obs(self) -> Observation:
+        assert self.driver.obs is not None
+        return self.driver.obs
+
     def learn(self, max_steps: int) -> int:
         """Advance the learning stage by up to `max_steps` control steps; returns the steps taken."""
-        env, world, builder = self.env, self.world, self.builder
-        obs = self._obs
-        taken = 0
-        while taken < max_steps and not builder.done:
-            a = builder.act(obs)[WHEELS]
-            raw, _, terminated, truncated, _ = env.step(a)
-            obs = world.named(raw)
-            taken += 1
-            if terminated or truncated:
-                raw, _ = env.reset()
-                obs = world.named(raw)
-                builder.interrupt()
-        self._obs = obs
-        self._last_action = a if taken else self._last_action
-        return taken
+        return self.driver.learn(self.builder, max_steps)
 
     def task_names(self) -> list[str]:
         return list(self.scenario.tasks)
@@ -85,23 +75,18 @@ class Experiment:
             raise ValueError(f"unknown task {task!r}; scenario {self.scenario.name!r} has {self.task_names()}")
         if not self.learning_done:
             raise RuntimeError("the learning stage is not finished; tasks run on the built hierarchy")
-        target = self.scenario.tasks[task].target
-        target_obs = self.world.named(self.world.observation_at(target.x, target.y, math.radians(target.heading_deg)))
-        self._runner = TaskRunner(self.hierarchy, target_obs, self.config.timeouts(), np.random.default_rng(seed))
-        raw, _ = self.env.reset(seed=seed, options={"task": task})
-        self._obs = self.world.named(raw)
+        target = self.world.named(self.world.target_observation(task))
+        self._runner = TaskRunner(self.hierarchy, target, self.config.timeouts(), np.random.default_rng(seed))
+        self.driver.reset(seed, {"task": task})
         self._episode_steps = 0
 
     def step_episode(self) -> dict[str, Any] | None:
         """One control step of the running episode; the result once it has ended."""
         if self._runner is None:
             raise RuntimeError("no episode is running; call start_episode first")
-        a = self._runner.act(self._obs)[WHEELS]
-        self._last_action = a
-        raw, _, terminated, truncated, info = self.env.step(a)
-        self._obs = self.world.named(raw)
+        ended, _, info = self.driver.step(self._runner)
         self._episode_steps += 1
-        if terminated or truncated:
+        if ended:
             return {"success": bool(info["success"]), "steps": self._episode_steps}
         return None
 
@@ -125,7 +110,7 @@ class Experiment:
             "g": self.hierarchy.activations(states),
             "chain": chain,
             "states": self.hierarchy.describe_states(states),
-            "action": self._last_action,
+            "action": controller.commands.get(WHEELS, -1),
         }
 
     def snapshot(self) -> dict[str, Any]:

@@ -211,7 +211,7 @@ class SoccerWorld:
             pos, q = pb.getBasePositionAndOrientation(body, physicsClientId=cid)
             out[name] = (tuple(pos), tuple(q))  # type: ignore[assignment]
         if self.spec.robot.kicker is not None:
-            link = pb.getLinkState(self.robot.body, Robot.PADDLE, physicsClientId=cid)
+            link = pb.getLinkState(self.robot.body, Robot.PADDLE, computeForwardKinematics=True, physicsClientId=cid)
             out["paddle"] = (tuple(link[4]), tuple(link[5]))  # type: ignore[assignment]
         return out
 

@@ -103,3 +103,21 @@ def test_person_command_overrides_the_next_wheel_command() -> None:
     with pytest.raises(ValueError, match=r"wheel command must be in \[0, 9\)"):
         env.set_person_command(9)
     env.close()
+
+
+def test_kicker_world_mirrors_ball_and_paddle_for_the_viewer() -> None:
+    a, b = scenarios.make_env("kicker"), scenarios.make_env("kicker")
+    a.reset(seed=2)
+    for i in range(40):
+        a.step(9 + 8 if i < 20 else 18 + 2)  # drive with the paddle closed, then kick while turning
+    poses = a.world.body_poses()
+    assert sorted(poses) == ["ball", "paddle", "robot"]
+    b.world.set_body_poses(poses)
+    assert b.world.paddle_angle() == pytest.approx(a.world.paddle_angle(), abs=1e-4)
+    assert a.world.paddle_angle() > 0.5
+    np.testing.assert_array_equal(b.render_perspective(), a.render_perspective())
+    scene = {e["name"]: e for e in a.world.scene()}
+    assert scene["ball"]["body"] == "ball" and scene["robot_paddle_kick"]["body"] == "paddle"
+    assert len([n for n in scene if n.startswith("line_circle_")]) == 32
+    a.close()
+    b.close()
