@@ -61,7 +61,9 @@ def build_space(spec: BottomSpec, variables: Variables, path: str = "space") -> 
     if isinstance(spec, GridSpec):
         for k, name in enumerate(spec.variables):
             if name not in by_name:
-                raise RecipeError(f"{path}.variables[{k}]", f"unknown variable {name!r}; the world has {sorted(by_name)}")
+                raise RecipeError(
+                    f"{path}.variables[{k}]", f"unknown variable {name!r}; the world has {sorted(by_name)}"
+                )
         return Grid([by_name[n] for n in spec.variables], spec.bins, lost=spec.lost, name=spec.name)
     a = build_space(spec.a, by_name, f"{path}.a")
     b = build_space(spec.b, by_name, f"{path}.b")
@@ -82,16 +84,24 @@ def build(recipe: HierarchyRecipe, variables: Variables) -> Hierarchy:
                 space = Activation(sources, a.mode, levels=a.levels, threshold=a.threshold, name=a.name)  # type: ignore[arg-type]
             else:
                 space = build_space(spec.space, by_name, f"{where}.space")
-            layer = Layer(spec.id, spec.level, space, _actions(spec.actions, recipe, built), gamma=spec.gamma,
-                          learner=make_learner(spec.learner))  # fmt: skip
+            layer = Layer(
+                spec.id,
+                spec.level,
+                space,
+                _actions(spec.actions, recipe, built),
+                gamma=spec.gamma,
+                learner=make_learner(spec.learner),
+            )
         except RecipeError:
             raise
         except ValueError as e:  # the core's own check, e.g. a pattern with too many states
             raise RecipeError(where, str(e)) from None
         for k, m in enumerate(spec.modules):
             if m.goal[-1] >= layer.n_states:
-                raise RecipeError(f"{where}.modules[{k}].goal", f"state {m.goal[-1]} lies outside the layer's "
-                                  f"{layer.n_states} states (0 to {layer.n_states - 1})")  # fmt: skip
+                raise RecipeError(
+                    f"{where}.modules[{k}].goal",
+                    f"state {m.goal[-1]} lies outside the layer's {layer.n_states} states (0 to {layer.n_states - 1})",
+                )
             add_module(layer, frozenset(m.goal), m.name)
         layer.plan()
         built[spec.id] = layer
@@ -126,8 +136,9 @@ def recipe_of(hierarchy: Hierarchy, *, auto: ConstructionConfig | None = None) -
     layers = []
     for i, layer in enumerate(hierarchy.layers):
         where = f"layers[{i}] ({layer.id!r})"
-        modules = tuple(ModuleSpec(tuple(sorted(m.goal)), _name_of(m, f"{where}.modules[{k}]"))
-                        for k, m in enumerate(layer.modules))  # fmt: skip
+        modules = tuple(
+            ModuleSpec(tuple(sorted(m.goal)), _name_of(m, f"{where}.modules[{k}]")) for k, m in enumerate(layer.modules)
+        )
         layers.append(
             LayerSpec(
                 layer.id,
@@ -160,8 +171,9 @@ def _space_spec(space: StateSpace | Activation, where: str) -> SpaceSpec:
         b = _space_spec(space.b, f"{where}.b")
         assert not isinstance(a, ActivationSpec) and not isinstance(b, ActivationSpec)
         return (UnionSpec if isinstance(space, Union) else ProductSpec)(a, b, space.name)
-    raise RecipeError(where, f"a {type(space).__name__} space has no recipe; recipes know Grid, Union, Product and "
-                      "Activation")  # fmt: skip
+    raise RecipeError(
+        where, f"a {type(space).__name__} space has no recipe; recipes know Grid, Union, Product and Activation"
+    )
 
 
 def _action_spec(actions: ActionSpace, hierarchy: Hierarchy) -> ActionSpec:
@@ -184,8 +196,10 @@ def variables_of(hierarchy: Hierarchy) -> tuple[Variable, ...]:
         if not isinstance(layer.space, Activation):
             for v in layer.space.variables:
                 if out.setdefault(v.name, v) != v:
-                    raise RecipeError(f"layer {layer.id!r}", f"reads a variable {v.name!r} that differs from another "
-                                      "layer's of that name")  # fmt: skip
+                    raise RecipeError(
+                        f"layer {layer.id!r}",
+                        f"reads a variable {v.name!r} that differs from another layer's of that name",
+                    )
     return tuple(out.values())
 
 
@@ -194,8 +208,11 @@ def construction(recipe: HierarchyRecipe, variables: Variables, rng: np.random.G
     if recipe.auto is None:
         raise RecipeError("auto", "missing; the recipe has no automatic construction to run (use build instead)")
     if len(recipe.layers) != 1:
-        raise RecipeError("layers", f"an auto recipe declares the bottom layer only; the construction grows the "
-                          f"rest, got {len(recipe.layers)} layers")  # fmt: skip
+        raise RecipeError(
+            "layers",
+            f"an auto recipe declares the bottom layer only; the construction grows the "
+            f"rest, got {len(recipe.layers)} layers",
+        )
     spec = recipe.layers[0]
     where = f"layers[0] ({spec.id!r})"
     checks = [

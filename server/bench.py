@@ -6,6 +6,7 @@
 - `pipeline_ratio`: the second over the first.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
+- `hierarchy_us_per_step`, `module_replans_per_s`: the learning system's own costs (see `bench_core`).
 - `s3_stage_216k_wall_s`: S3's two-hour learning stage (216,000 control steps) on both cores: two processes each
   explore half, then their bottom-layer models are merged (`TransitionModel.merge`) and the modules assigned.
 """
@@ -21,7 +22,9 @@ import numpy as np
 
 import scenarios
 from mlrl_core import AutoConstruction, TransitionModel, assign_modules
+from mlrl_core.adapter import EnvDriver
 from scenarios.recipe import bottom_space, construction_config, wheel_actions
+from server import bench_core
 
 S5 = "kicker"
 S3 = "navigation"
@@ -54,14 +57,10 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
     """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
     env = scenarios.make_env(scenario, seed=seed)
     builder = _builder(env, scenario, seed)
-    obs = env.named(env.reset(seed=seed)[0])
+    driver = EnvDriver(env, env.named, lambda commands: commands[WHEELS])
+    driver.reset(seed=seed)
     t = time.perf_counter()
-    for _ in range(steps):
-        raw, _, terminated, truncated, _ = env.step(builder.act(obs)[WHEELS])
-        obs = env.named(raw)
-        if terminated or truncated:
-            obs = env.named(env.reset()[0])
-            builder.interrupt()
+    driver.learn(builder, steps)
     rate = steps / (time.perf_counter() - t)
     env.close()
     return rate, builder
@@ -150,6 +149,7 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
         "steps_measured": steps,
     }
     out.update({k: (round(v, 2) if isinstance(v, float) else v) for k, v in s3_stage_two_cores(stage_steps).items()})
+    out.update({k: (round(v, 1) if isinstance(v, float) else v) for k, v in bench_core.run().items()})
     if isinstance(out["s3_stage_steps_per_s_per_process"], list):
         out["s3_stage_steps_per_s_per_process"] = [round(r, 1) for r in out["s3_stage_steps_per_s_per_process"]]
     out["targets_met"] = {
@@ -157,6 +157,7 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
         "learning_steps_per_s>=1500": out["learning_steps_per_s"] >= 1500,
         "s3_stage_216k<=60s": out["s3_stage_216k_wall_s"] <= 60.0,
         "render_10hz<=30%_core": out["render_core_share_10hz"] <= 0.30,
+        "hierarchy_us_per_step<=50": out["hierarchy_us_per_step"] <= 50.0,
     }
     return out
 
@@ -171,6 +172,9 @@ def summary(r: dict[str, Any]) -> str:
         f"(both at 10 Hz: {100 * r['render_core_share_10hz']:.0f}% of a core)",
         f"S3 stage, {S3_STAGE_STEPS} steps, 2 cores:  {r['s3_stage_216k_wall_s']:>6.1f} s wall "
         f"({r['s3_stage_bottom_modules']} bottom modules)",
+        f"S3 hierarchy {r['hierarchy_modules_per_level']}: {r['hierarchy_us_per_step']:.1f} us per control step",
+        f"replanning, {r['replan_states']} states x {r['replan_modules']} modules: "
+        f"{r['module_replans_per_s']:.0f} module replans/s ({r['layer_replans_per_s']:.0f} batched replans/s)",
     ]
     lines += [f"  target {k}: {'met' if ok else 'NOT met'}" for k, ok in r["targets_met"].items()]
     return "\n".join(lines)
