@@ -9,7 +9,10 @@ from .layer import Layer
 from .learners import ModelBased, QLearning, make_learner
 from .model import TransitionModel
 from .module import LearningModule
+from .persistence import CheckpointError, load, save
 from .planning import Plan, value_iteration
+from .recipe import HierarchyRecipe
+from .recipe_build import build, construction, recipe_of
 from .spaces import LOST, Grid, Product, StateSpace, Union
 from .task import TaskRunner, targets_of, task_path
 from .trace import Trace, TraceStep
@@ -17,6 +20,8 @@ from .variables import Observation, Variable
 
 __all__ = [
     "LOST",
+    "CheckpointError",
+    "HierarchyRecipe",
     "ActionSpace",
     "Activation",
     "AutoConstruction",
@@ -47,6 +52,11 @@ __all__ = [
     "Union",
     "Variable",
     "assign_modules",
+    "build",
+    "construction",
+    "load",
+    "recipe_of",
+    "save",
     "make_learner",
     "targets_of",
     "task_path",

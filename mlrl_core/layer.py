@@ -89,13 +89,17 @@ class Layer:
     def describe(self, state: int) -> str:
         return self.space.describe(state)
 
-    def add_module(self, goal: frozenset[int]) -> LearningModule:
-        """Create a module with goal set `goal`; call `plan()` before using its values."""
+    def add_module(self, goal: frozenset[int], *, name: str = "") -> LearningModule:
+        """Create a module with goal set `goal` (id "<layer>.<name>", by default "<layer>.m<k>"); call `plan()`
+        before using its values."""
         if not goal or min(goal) < 0 or max(goal) >= self.n_states:
             raise ValueError(f"goal {sorted(goal)} lies outside layer {self.id}'s {self.n_states} states")
         k = self.n_modules
+        module_id = f"{self.id}.{name or f'm{k}'}"
+        if any(m.id == module_id for m in self.modules):
+            raise ValueError(f"layer {self.id} already has a module {module_id!r}")
         desc = " or ".join(self.describe(s) for s in sorted(goal)[:3]) + (" ..." if len(goal) > 3 else "")
-        module = LearningModule(f"{self.id}.m{k}", self.id, k, frozenset(goal), desc)
+        module = LearningModule(module_id, self.id, k, frozenset(goal), desc)
         self.modules.append(module)
         column = np.zeros((self.n_states, 1), dtype=bool)
         column[sorted(goal), 0] = True
@@ -124,6 +128,21 @@ class Layer:
         best = values.argmax(axis=1) if self.n_modules else np.zeros(self.n_states, dtype=np.int64)
         self.winner = np.where(values.max(axis=1, initial=0.0) > 0.0, best, self.n_modules)
         return self._plan
+
+    @property
+    def plan_state(self) -> Plan:
+        """The last plan (values, Q, sweeps), for saving."""
+        return self._plan
+
+    def restore(self, plan: Plan, winner: np.ndarray, *, replans: int, stale: int) -> None:
+        """Put back a saved plan; the goals come from the modules, the model is restored on its own."""
+        if plan.values.shape != self._goals.shape or plan.q.shape != (self.n_states, self.actions.n, self.n_modules):
+            raise ValueError(
+                f"layer {self.id}: saved plan of shape {plan.values.shape} does not fit {self._goals.shape}"
+            )
+        self._plan = plan
+        self.winner = np.asarray(winner, dtype=np.int64).copy()
+        self.replans, self.stale = replans, stale
 
     def plan_goal(self, goal: frozenset[int]) -> tuple[np.ndarray, np.ndarray]:
         """Values and Q for a goal set that is not one of the layer's modules (a task's target)."""

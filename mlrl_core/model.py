@@ -41,6 +41,19 @@ class TransitionModel:
         self.total += other.total
         self._matrix = None
 
+    def to_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The counts as (keys, values) in the order they were first seen, for saving; see `from_arrays`."""
+        keys = np.fromiter(self._counts.keys(), dtype=np.int64, count=len(self._counts))
+        values = np.fromiter(self._counts.values(), dtype=np.int64, count=len(self._counts))
+        return keys, values
+
+    def restore(self, keys: np.ndarray, values: np.ndarray, visits: np.ndarray, total: int) -> None:
+        """Replace all counts with saved ones (keys as `to_arrays` gives them)."""
+        self._counts = dict(zip(keys.tolist(), values.tolist(), strict=True))
+        self.visits = np.asarray(visits, dtype=np.int64).copy()
+        self.total = int(total)
+        self._matrix = None
+
     def counts(self) -> sp.csr_matrix:
         """Counts as a CSR matrix of shape (n_states * n_actions, n_states); row s * A + a."""
         n, a = self.n_states, self.n_actions

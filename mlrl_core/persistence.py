@@ -77,10 +77,10 @@ def expected_arrays(layer: Layer) -> dict[str, tuple[tuple[int | None, ...], str
 
 def layer_arrays(layer: Layer) -> dict[str, np.ndarray]:
     """A layer's learned state as arrays: model counts, visits, total, values, Q, goal mask, winner (transitions)."""
-    counts = layer.model._counts  # no public accessor yet; the insertion order is kept, so sums replay exactly
+    keys, values = layer.model.to_arrays()  # in insertion order, so sums replay exactly
     out = {
-        "counts_keys": np.fromiter(counts.keys(), dtype=np.int64, count=len(counts)),
-        "counts_values": np.fromiter(counts.values(), dtype=np.int64, count=len(counts)),
+        "counts_keys": keys,
+        "counts_values": values,
         "visits": np.asarray(layer.model.visits, dtype=np.int64),
         "total": np.asarray(layer.model.total, dtype=np.int64),
         "values": np.asarray(layer.values, dtype=np.float64),
@@ -118,7 +118,7 @@ def save(hierarchy: Hierarchy, folder: str | os.PathLike[str], *, config: Mappin
             {
                 "id": layer.id,
                 "file": name,
-                "sweeps": int(layer._plan.sweeps),  # no public accessor for the plan yet
+                "sweeps": int(layer.plan_state.sweeps),
                 "replans": int(layer.replans),
                 "stale": int(layer.stale),
                 "arrays": {k: {"shape": list(v.shape), "dtype": v.dtype.name} for k, v in arrays.items()},
@@ -244,7 +244,8 @@ def _get(table: Mapping[str, Any], key: str, kind: type, where: str = "") -> Any
         raise CheckpointError(MANIFEST, field, "missing")
     value = table[key]
     if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
-        raise CheckpointError(MANIFEST, field, f"must be a {kind.__name__}, got {type(value).__name__} {value!r}")
+        want = {int: "an integer", str: "a string", list: "a list", dict: "an object"}[kind]
+        raise CheckpointError(MANIFEST, field, f"must be {want}, got {type(value).__name__} {value!r}")
     return value
 
 
@@ -357,15 +358,10 @@ def _check_consistent(name: str, layer: Layer, arrays: dict[str, np.ndarray]) ->
 
 
 def _restore(layer: Layer, arrays: dict[str, np.ndarray], counters: dict[str, int]) -> None:
-    """Put the arrays into a freshly built layer. Reaches into TransitionModel and Layer, which have no setters."""
-    model = layer.model
-    model._counts = dict(zip(arrays["counts_keys"].tolist(), arrays["counts_values"].tolist(), strict=True))
-    model.visits = arrays["visits"].copy()
-    model.total = int(arrays["total"])
-    model._matrix = None
-    layer._plan = Plan(arrays["values"].copy(), arrays["q"].copy(), counters["sweeps"])
-    layer.winner = arrays["winner"].copy()
-    layer.replans, layer.stale = counters["replans"], counters["stale"]
+    """Put the arrays into a freshly built layer."""
+    layer.model.restore(arrays["counts_keys"], arrays["counts_values"], arrays["visits"], int(arrays["total"]))
+    plan = Plan(arrays["values"].copy(), arrays["q"].copy(), counters["sweeps"])
+    layer.restore(plan, arrays["winner"], replans=counters["replans"], stale=counters["stale"])
     if isinstance(layer.learner, QLearning):
         layer.learner.transitions = [(int(s), int(a), int(t)) for s, a, t in arrays["transitions"]]
 

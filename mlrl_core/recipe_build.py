@@ -8,7 +8,6 @@ its sources' modules and a `Modules` action the modules it activates. Every modu
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -102,19 +101,10 @@ def build(recipe: HierarchyRecipe, variables: Variables) -> Hierarchy:
                     f"{where}.modules[{k}].goal",
                     f"state {m.goal[-1]} lies outside the layer's {layer.n_states} states (0 to {layer.n_states - 1})",
                 )
-            add_module(layer, frozenset(m.goal), m.name)
+            layer.add_module(frozenset(m.goal), name=m.name)
         layer.plan()
         built[spec.id] = layer
     return Hierarchy(list(built.values()))
-
-
-def add_module(layer: Layer, goal: frozenset[int], name: str = "") -> LearningModule:
-    """`layer.add_module`, and with a designer's name the id "<layer>.<name>" instead of "<layer>.m<k>"."""
-    module = layer.add_module(goal)
-    if name:  # Layer.add_module takes no name (yet); the module object is only referenced from layer.modules here
-        module = dataclasses.replace(module, id=f"{layer.id}.{name}")
-        layer.modules[module.index] = module
-    return module
 
 
 def _actions(spec: ActionSpec, recipe: HierarchyRecipe, built: dict[str, Layer]) -> ActionSpace:
@@ -230,4 +220,4 @@ def construction(recipe: HierarchyRecipe, variables: Variables, rng: np.random.G
     return AutoConstruction(build_space(spec.space, variables, f"{where}.space"), acts, recipe.auto, rng)
 
 
-__all__ = ["add_module", "build", "build_space", "construction", "recipe_of", "variables_of"]
+__all__ = ["build", "build_space", "construction", "recipe_of", "variables_of"]

@@ -8,9 +8,17 @@ A field with a default may be left out, and a field that is None is left out on 
     [[hierarchy.layers]]
     id = "L1"
     level = 1
-    space = { kind = "union", a = { kind = "grid", variables = ["goal_persp_x", "goal_persp_y"], bins = 9 },
-              b = { kind = "grid", variables = ["goal_omni_x", "goal_omni_y"], bins = 9 } }
-    actions = { kind = "primitive", actuator = "wheels", labels = ["-,-", "-,0", ...], rest = 4 }
+
+    [hierarchy.layers.space]
+    kind = "union"
+    a = { kind = "grid", variables = ["goal_persp_x", "goal_persp_y"], bins = 9 }
+    b = { kind = "grid", variables = ["goal_omni_x", "goal_omni_y"], bins = 9 }
+
+    [hierarchy.layers.actions]
+    kind = "primitive"
+    actuator = "wheels"
+    labels = ["-,-", "-,0", "-,+", "0,-", "0,0", "0,+", "+,-", "+,0", "+,+"]
+    rest = 4
 
     [hierarchy.auto]
     theta_cover = 0.6

@@ -7,6 +7,7 @@ object it stands for, so a recipe holds the names its hierarchy will show.
 
 from __future__ import annotations
 
+import operator
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -255,9 +256,15 @@ class ModuleSpec:
     """Gives the module the id "<layer>.<name>" instead of "<layer>.m<k>", e.g. "vehicle.chase_ball"."""
 
     def __post_init__(self) -> None:
-        goal = tuple(sorted(set(self.goal)))
-        if not goal or any(not isinstance(s, int) or s < 0 for s in goal):
-            raise RecipeError("goal", f"needs at least one non-negative state index, got {list(self.goal)!r}")
+        given = list(self.goal)
+        try:  # numpy integers too, but not True/False
+            goal = (
+                tuple(sorted({operator.index(s) for s in given})) if not any(isinstance(s, bool) for s in given) else ()
+            )
+        except TypeError:
+            goal = ()
+        if not goal or goal[0] < 0:
+            raise RecipeError("goal", f"needs at least one non-negative state index, got {given!r}")
         _set(self, "goal", goal)
         if not isinstance(self.name, str) or (self.name and not re.fullmatch(r"[A-Za-z_][\w-]*", self.name)):
             raise RecipeError("name", f"must be empty or a word (letters, digits, _ and -), got {self.name!r}")

@@ -78,6 +78,15 @@ class Test(Protocol):
         ...
 
 
+def near_and_facing(robot: Pose2D, point: tuple[float, float], radius: float, angle_deg: float) -> bool:
+    """Whether `point` lies within `radius` of the robot's centre and within `angle_deg` of its heading."""
+    x, y, heading = robot
+    dx, dy = point[0] - x, point[1] - y
+    if dx * dx + dy * dy > radius * radius:
+        return False
+    return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= math.radians(angle_deg)
+
+
 @dataclass(frozen=True)
 class RobotInFrontOfGoal:
     """Success when the robot's centre is within `radius` of the goal mouth's centre, on the field side of the
@@ -91,12 +100,8 @@ class RobotInFrontOfGoal:
 
     def holds(self, state: WorldState) -> bool:
         """The test on the robot's pose."""
-        x, y, heading = state.robot
-        mx, my = self.mouth
-        dx, dy = mx - x, my - y
-        if dx * self.side <= 0.0 or dx * dx + dy * dy > self.radius * self.radius:
-            return False
-        return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= math.radians(self.angle_deg)
+        on_field_side = (self.mouth[0] - state.robot[0]) * self.side > 0.0
+        return on_field_side and near_and_facing(state.robot, self.mouth, self.radius, self.angle_deg)
 
 
 @dataclass(frozen=True)
@@ -110,11 +115,7 @@ class RobotAtBall:
         """The test on the robot's pose and the ball's position."""
         if state.ball is None:
             return False
-        x, y, heading = state.robot
-        dx, dy = state.ball[0] - x, state.ball[1] - y
-        if dx * dx + dy * dy > self.radius * self.radius:
-            return False
-        return abs(wrap_angle(math.atan2(dy, dx) - heading)) <= math.radians(self.angle_deg)
+        return near_and_facing(state.robot, (state.ball[0], state.ball[1]), self.radius, self.angle_deg)
 
 
 @dataclass(frozen=True)

@@ -40,3 +40,19 @@ def test_activations_follow_the_robot_and_trace_records_the_chain() -> None:
     assert [t.step for t in steps] == [1, 2, 3, 4, 5]
     assert all(len(t.chain) == len(h.layers) and len(t.states) == len(h.layers) for t in steps)
     assert steps[0].chain[0].startswith(("task@", "L"))
+
+
+def test_snapshot_holds_activations_chain_states_and_structure() -> None:
+    world = RoomsWorld(9, seed=1)
+    builder = build(0, world)
+    h = builder.hierarchy
+    runner = TaskRunner(h, world.observe((8, 8)), CONFIG.timeouts(), np.random.default_rng(0))
+    obs = world.reset((0, 0))
+    obs = world.step(runner.act(obs))
+    states = h.states(obs)
+    snap = h.snapshot(states, runner.chain)
+    assert snap["chain"] == runner.chain and len(snap["chain"]) == len(h.layers)
+    assert snap["states"]["L1"] == "cell (0,1)"
+    assert snap["g"] == h.activations(states)
+    assert snap["structure"]["version"] == h.version
+    assert [lv["level"] for lv in snap["structure"]["levels"]] == list(range(1, len(h.levels) + 1))

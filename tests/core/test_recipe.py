@@ -33,8 +33,15 @@ VARS = [Variable(f"{n}_{a}", 0.0, 1.0) for n in UNIT for a in "xy"] + [Variable(
 VARS += [Variable(f"{n}_d{a}", -9, 9) for n in "bc" for a in "xy"]
 
 
-def layer(id, level, space, actions, goals=(), **kw) -> LayerSpec:
-    return LayerSpec(id, level, space, actions, modules=tuple(ModuleSpec((g,)) for g in goals), **kw)
+def layer(id, level, space, actions, goals=(), names=(), **kw) -> LayerSpec:
+    """A layer whose modules each have one goal state; `names` gives them designer names."""
+    names = tuple(names) or ("",) * len(goals)
+    return LayerSpec(id, level, space, actions, modules=tuple(map(ModuleSpec, ((g,) for g in goals), names)), **kw)
+
+
+def upper(id, level, sources, mode, activates, goals, **kw) -> LayerSpec:
+    """A layer on an activation of `sources` that activates the modules of `activates`."""
+    return layer(id, level, ActivationSpec(tuple(sources), mode, **kw), ModulesSpec(tuple(activates)), goals)
 
 
 def grid(name: str, bins=9, lost=False) -> GridSpec:
@@ -42,59 +49,54 @@ def grid(name: str, bins=9, lost=False) -> GridSpec:
 
 
 def s3_recipe() -> HierarchyRecipe:
-    bottom = UnionSpec(grid("goal_persp"), grid("goal_omni"))
-    return HierarchyRecipe(
-        (
-            layer("L1", 1, bottom, WHEELS, range(0, 160, 4)),
-            layer("L2", 2, ActivationSpec(("L1",)), ModulesSpec(("L1",)), range(15)),
-            layer("L3", 3, ActivationSpec(("L2",)), ModulesSpec(("L2",)), range(4)),
-            layer("L4", 4, ActivationSpec(("L3",)), ModulesSpec(("L3",)), [0]),
-        )
-    )
+    bottom = layer("L1", 1, UnionSpec(grid("goal_persp"), grid("goal_omni")), WHEELS, range(0, 160, 4))
+    stacked = [
+        upper(f"L{k}", k, [f"L{k - 1}"], "winner", [f"L{k - 1}"], range(n)) for k, n in ((2, 15), (3, 4), (4, 1))
+    ]
+    return HierarchyRecipe((bottom, *stacked))
 
 
 def s4_recipe() -> HierarchyRecipe:
-    bottoms = tuple(layer(n, 1, grid(n, lost=True), WHEELS, (0, 40, 80)) for n in UNIT[:4])
+    bottoms = [layer(n, 1, grid(n, lost=True), WHEELS, (0, 40, 80)) for n in UNIT[:4]]
+    persp, omni = UNIT[:4:2], UNIT[1:4:2]
     return HierarchyRecipe(
-        bottoms
-        + (
-            layer("BG", 2, ActivationSpec(("ball_persp", "goal_persp"), "multiplicative"), ModulesSpec(UNIT[:4:2]), [5]),
-            layer("ball", 2, ActivationSpec(UNIT[:2], "complementary"), ModulesSpec(UNIT[:2]), (0, 3)),
-            layer("goal", 2, ActivationSpec(UNIT[2:4], "complementary"), ModulesSpec(UNIT[2:4]), [1]),
-            layer("shoot", 3, ActivationSpec(("ball", "goal"), "multiplicative"), ModulesSpec(("BG", "ball", "goal")), [0]),
+        (
+            *bottoms,
+            upper("BG", 2, persp, "multiplicative", persp, [5]),
+            upper("ball", 2, (persp[0], omni[0]), "complementary", (persp[0], omni[0]), (0, 3)),
+            upper("goal", 2, (persp[1], omni[1]), "complementary", (persp[1], omni[1]), [1]),
+            upper("shoot", 3, ("ball", "goal"), "multiplicative", ("BG", "ball", "goal"), [0]),
         )
     )
 
 
 def s5_recipe() -> HierarchyRecipe:
     vehicle = ("chase_ball", "goal_front", "centre_circle", "reach_goal")
-    kicker = ("catch", "kick", "home")
+    paddle = PrimitiveSpec("paddle", ("back", "hold", "kick"), 1)
     both = ParallelSpec((ModulesSpec(("vehicle",)), ModulesSpec(("kicker",))))
     return HierarchyRecipe(
         (
-            LayerSpec("vehicle", 1, grid("ball", lost=True), WHEELS,
-                      modules=tuple(ModuleSpec((9 * k + 4,), n) for k, n in enumerate(vehicle))),  # fmt: skip
-            LayerSpec("kicker", 1, GridSpec(("paddle_x", "contact_x"), (3, 2)), PrimitiveSpec("paddle", ("back", "hold", "kick"), 1),
-                      modules=tuple(ModuleSpec((k,), n) for k, n in enumerate(kicker))),  # fmt: skip
+            layer("vehicle", 1, grid("ball", lost=True), WHEELS, (4, 13, 22, 31), vehicle),
+            layer(
+                "kicker", 1, GridSpec(("paddle_x", "contact_x"), (3, 2)), paddle, (0, 1, 2), ("catch", "kick", "home")
+            ),
             layer("coordinator", 2, ActivationSpec(("vehicle", "kicker"), "pattern"), both, [127]),
         )
     )
 
 
 def s6_recipe(threshold: float | None = None) -> HierarchyRecipe:
-    subtasks = tuple(
-        LayerSpec(f"C{k + 1}", 1, GridSpec((f"{n}_dx", f"{n}_dy"), 9), PrimitiveSpec("move", tuple("NSEW.")),
-                  modules=(ModuleSpec((40,), f"reach_{n}"),))
-        for k, n in enumerate("abc")
-    )  # fmt: skip
+    move = PrimitiveSpec("move", tuple("NSEW."))
+    subtasks = [
+        layer(f"C{k}", 1, GridSpec((f"{n}_dx", f"{n}_dy")), move, [40], [f"reach_{n}"])
+        for k, n in enumerate("abc", start=1)
+    ]
     pattern = {"levels": 3} if threshold is None else {"threshold": threshold}
-    return HierarchyRecipe(
-        subtasks
-        + (
-            layer("T2", 2, ActivationSpec(("C1", "C2"), "pattern", **pattern), ModulesSpec(("C1", "C2")), [8 if threshold is None else 3]),
-            layer("T3", 2, ActivationSpec(("C2", "C3"), "pattern", **pattern), ModulesSpec(("C2", "C3")), [8 if threshold is None else 3]),
-        )
-    )  # fmt: skip
+    goal = [8 if threshold is None else 3]
+    tasks = [
+        upper(f"T{k}", 2, uses, "pattern", uses, goal, **pattern) for k, uses in ((2, ("C1", "C2")), (3, ("C2", "C3")))
+    ]
+    return HierarchyRecipe((*subtasks, *tasks))
 
 
 ALL = [s3_recipe, s4_recipe, s5_recipe, s6_recipe, lambda: s6_recipe(0.5)]
@@ -173,6 +175,15 @@ def test_modules_references_are_kept_in_one_canonical_form() -> None:
     assert recipe_of(h) == part
 
 
+def test_goals_are_sorted_sets_of_state_indices() -> None:
+    assert ModuleSpec(np.array([3, 1, 3])) == ModuleSpec((1, 3)) and ModuleSpec((1, 3)).goal == (1, 3)
+    for bad in ([], [True], [-1], [1.5]):
+        with pytest.raises(
+            RecipeError, match=rf"^goal: needs at least one non-negative state index, got \[{bad[0] if bad else ''}"
+        ):
+            ModuleSpec(bad)
+
+
 def test_layers_are_put_in_dependency_order() -> None:
     r = s3_recipe()
     shuffled = HierarchyRecipe(tuple(reversed(r.layers)))
@@ -181,7 +192,9 @@ def test_layers_are_put_in_dependency_order() -> None:
 
 def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None:
     world = RoomsWorld(9, seed=1)
-    bottom = LayerSpec("L1", 1, GridSpec(("x", "y"), 9, name="cell"), PrimitiveSpec("move", ("N", "S", "E", "W", "stay"), 4))
+    bottom = LayerSpec(
+        "L1", 1, GridSpec(("x", "y"), 9, name="cell"), PrimitiveSpec("move", ("N", "S", "E", "W", "stay"), 4)
+    )
     recipe = HierarchyRecipe((bottom,), auto=CONFIG)
     builder = construction(recipe, world.variables, np.random.default_rng(0))
     obs = world.reset()
@@ -197,17 +210,29 @@ def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None
     with pytest.raises(RecipeError, match=r"layers: an auto recipe declares the bottom layer only; .* got \d+ layers"):
         construction(described, world.variables, np.random.default_rng(0))
     with pytest.raises(RecipeError, match=r"^layers\[0\] \('L1'\)\.gamma: 0.5 differs from auto.gamma 0.9"):
-        construction(HierarchyRecipe((LayerSpec("L1", 1, bottom.space, bottom.actions, gamma=0.5),), CONFIG), world.variables, None)
+        construction(
+            HierarchyRecipe((LayerSpec("L1", 1, bottom.space, bottom.actions, gamma=0.5),), CONFIG),
+            world.variables,
+            None,
+        )
 
 
 SCENARIO_TOML = """
 [[layers]]
 id = "L1"
 level = 1
-space = { kind = "union", a = { kind = "grid", variables = ["goal_persp_x", "goal_persp_y"], bins = 9 },
-          b = { kind = "grid", variables = ["goal_omni_x", "goal_omni_y"], bins = [9, 9], lost = true } }
-actions = { kind = "primitive", actuator = "wheels", labels = ["-,-", "-,0", "-,+", "0,-", "0,0", "0,+", "+,-", "+,0", "+,+"], rest = 4 }
 modules = [{ goal = [0] }, { goal = [81, 80], name = "far_corner" }]
+
+[layers.space]
+kind = "union"
+a = { kind = "grid", variables = ["goal_persp_x", "goal_persp_y"], bins = 9 }
+b = { kind = "grid", variables = ["goal_omni_x", "goal_omni_y"], bins = [9, 9], lost = true }
+
+[layers.actions]
+kind = "primitive"
+actuator = "wheels"
+labels = ["-,-", "-,0", "-,+", "0,-", "0,0", "0,+", "+,-", "+,0", "+,+"]
+rest = 4
 
 [[layers]]
 id = "L2"
@@ -252,25 +277,48 @@ def broken(path: list, value) -> dict:
         (["colour"], 1, "colour: unknown field; HierarchyRecipe has ['layers', 'auto']"),
         (["layers", 0, "space"], KeyError, "layers[0].space: missing; LayerSpec needs it"),
         (["layers", 0, "level"], "1", "layers[0].level: must be an integer, got str '1'"),
-        (["layers", 0, "space", "kind"], "hex", "layers[0].space.kind: must be one of ['grid', 'union', 'product', "
-                                                "'activation'], got 'hex'"),
-        (["layers", 1, "space", "mode"], "mean", "layers[1].space.mode: must be one of ['winner', 'pattern', "
-                                                "'multiplicative', 'complementary'], got 'mean'"),
-        (["layers", 1, "learner"], "sarsa", "layers[1].learner: must be one of ['model_based', 'q_learning'], got 'sarsa'"),
-        (["layers", 0, "space", "a", "bins"], [9], "layers[0].space.a.bins: needs a positive number of cells per "
-                                                   "variable ['goal_persp_x', 'goal_persp_y'], got (9,)"),
+        (
+            ["layers", 0, "space", "kind"],
+            "hex",
+            "layers[0].space.kind: must be one of ['grid', 'union', 'product', 'activation'], got 'hex'",
+        ),
+        (
+            ["layers", 1, "space", "mode"],
+            "mean",
+            "layers[1].space.mode: must be one of ['winner', 'pattern', 'multiplicative', 'complementary'], got 'mean'",
+        ),
+        (
+            ["layers", 1, "learner"],
+            "sarsa",
+            "layers[1].learner: must be one of ['model_based', 'q_learning'], got 'sarsa'",
+        ),
+        (
+            ["layers", 0, "space", "a", "bins"],
+            [9],
+            "layers[0].space.a.bins: needs a positive number of cells per "
+            "variable ['goal_persp_x', 'goal_persp_y'], got (9,)",
+        ),
         (["layers", 0, "modules"], {"goal": 0}, "layers[0].modules: must be a list, got dict"),
         (["layers", 0, "modules", 0, "goal"], [], "layers[0].modules[0].goal: needs at least one non-negative state"),
-        (["layers", 1, "space", "sources"], ["L9"], "layers[1] ('L2').space.sources[0]: unknown layer 'L9'; the recipe "
-                                                  "has ['L1', 'L2']"),
-        (["layers", 1, "actions", "modules"], ["L1.m7"], "layers[1] ('L2').actions.modules[0]: layer 'L1' has no "
-                                                      "module 'm7'; its modules are ['m0', 'far_corner']"),
-        (["layers", 1, "level"], 1, "layers[1].level: a layer whose state is an activation of lower modules sits at "
-                                    "level 2 or up"),
+        (
+            ["layers", 1, "space", "sources"],
+            ["L9"],
+            "layers[1] ('L2').space.sources[0]: unknown layer 'L9'; the recipe has ['L1', 'L2']",
+        ),
+        (
+            ["layers", 1, "actions", "modules"],
+            ["L1.m7"],
+            "layers[1] ('L2').actions.modules[0]: layer 'L1' has no module 'm7'; its modules are ['m0', 'far_corner']",
+        ),
+        (
+            ["layers", 1, "level"],
+            1,
+            "layers[1].level: a layer whose state is an activation of lower modules sits at level 2 or up",
+        ),
         (["auto", "theta_cover"], 0, "auto: theta_cover must lie in (0, 1], got 0.0"),
         (["layers", 1, "gamma"], True, "layers[1].gamma: must be a number, got bool True"),
     ],
-)  # fmt: skip
+)
 def test_a_bad_dict_gets_an_error_naming_the_field(path, value, message) -> None:
     with pytest.raises(RecipeError) as e:
         from_dict(broken(path, value))
@@ -281,19 +329,37 @@ def test_cross_reference_errors_name_the_layer() -> None:
     l1 = layer("L1", 1, grid("ball"), WHEELS, [0])
     act = ActivationSpec(("L1",))
     cases = [
-        ((layer("A", 2, ActivationSpec(("B",)), ModulesSpec(("L1",)), [0]),
-          layer("B", 2, ActivationSpec(("A",)), ModulesSpec(("L1",)), [0])),
-         "layers: cycle of dependencies: A -> B -> A"),
-        ((layer("A", 2, act, ModulesSpec(("A",)), [0]),), "layers[0] ('A').actions.modules[0]: unknown layer 'L1'"),
+        (
+            (
+                l1,
+                layer("A", 2, ActivationSpec(("B",)), ModulesSpec(("L1",)), [0]),
+                layer("B", 2, ActivationSpec(("A",)), ModulesSpec(("L1",)), [0]),
+            ),
+            "layers: cycle of dependencies: A -> B -> A",
+        ),
+        (
+            (l1, layer("A", 2, act, ModulesSpec(("Z",)), [0])),
+            "layers[1] ('A').actions.modules[0]: unknown layer 'Z'; the recipe has ['L1', 'A']",
+        ),
         ((l1, layer("A", 2, act, ModulesSpec(("A",)), [0])), "layers: cycle of dependencies: A -> A"),
-        ((l1, layer("L2", 2, act, ModulesSpec(("L3",)), [0]), layer("L3", 3, ActivationSpec(("L1",)), ModulesSpec(("L1",)), [0])),
-         "layers[1] ('L2').level: 2 must lie above the level 3 of layer 'L3', which it depends on"),
+        (
+            (
+                l1,
+                layer("L2", 2, act, ModulesSpec(("L3",)), [0]),
+                layer("L3", 3, ActivationSpec(("L1",)), ModulesSpec(("L1",)), [0]),
+            ),
+            "layers[1] ('L2').level: 2 must lie above the level 3 of layer 'L3', which it depends on",
+        ),
         ((l1, l1), "layers[1].id: 'L1' is taken by an earlier layer"),
-        ((layer("L1", 1, grid("ball"), WHEELS), layer("L2", 2, act, WHEELS)),
-         "layers[1] ('L2').space.sources[0]: layer 'L1' has no modules whose activations could make a state"),
-        ((l1, layer("L2", 2, act, ModulesSpec(("L1", "L1.m0")), [0])), "layers[1] ('L2').actions.modules: module "
-                                                                      "L1.m0 is listed twice"),
-    ]  # fmt: skip
+        (
+            (layer("L1", 1, grid("ball"), WHEELS), layer("L2", 2, act, WHEELS)),
+            "layers[1] ('L2').space.sources[0]: layer 'L1' has no modules whose activations could make a state",
+        ),
+        (
+            (l1, layer("L2", 2, act, ModulesSpec(("L1", "L1.m0")), [0])),
+            "layers[1] ('L2').actions.modules: module L1.m0 is listed twice",
+        ),
+    ]
     for layers, message in cases:
         with pytest.raises(RecipeError) as e:
             HierarchyRecipe(layers)
@@ -310,10 +376,15 @@ def test_spec_errors_name_the_field() -> None:
         (lambda: ParallelSpec((WHEELS,)), "groups: a parallel action needs at least two groups, got 1"),
         (lambda: ModuleSpec((1,), "m3"), "name: 'm3' looks like an index-made id"),
         (lambda: LayerSpec("L.1", 1, grid("ball"), WHEELS), "id: must be a word"),
-        (lambda: LayerSpec("L1", 2, grid("ball"), WHEELS), "level: a layer that reads the observation belongs to level 1"),
-        (lambda: LayerSpec("L1", 1, grid("ball"), WHEELS, modules=(ModuleSpec((1,), "x"), ModuleSpec((2,), "x"))),
-         "modules[1].name: 'x' is taken by an earlier module"),
-    ]  # fmt: skip
+        (
+            lambda: LayerSpec("L1", 2, grid("ball"), WHEELS),
+            "level: a layer that reads the observation belongs to level 1",
+        ),
+        (
+            lambda: LayerSpec("L1", 1, grid("ball"), WHEELS, modules=(ModuleSpec((1,), "x"), ModuleSpec((2,), "x"))),
+            "modules[1].name: 'x' is taken by an earlier module",
+        ),
+    ]
     for make, message in cases:
         with pytest.raises(RecipeError) as e:
             make()
@@ -325,7 +396,9 @@ def test_build_errors_name_the_field() -> None:
     with pytest.raises(RecipeError, match=r"^layers\[0\] \('L1'\)\.space\.b\.variables\[1\]: unknown variable 'zz'"):
         build(bad_var, VARS)
     far = HierarchyRecipe((layer("L1", 1, grid("ball"), WHEELS, [81]),))
-    with pytest.raises(RecipeError, match=r"modules\[0\]\.goal: state 81 lies outside the layer's 81 states \(0 to 80\)"):
+    with pytest.raises(
+        RecipeError, match=r"modules\[0\]\.goal: state 81 lies outside the layer's 81 states \(0 to 80\)"
+    ):
         build(far, VARS)
     l1 = layer("L1", 1, grid("ball"), WHEELS, range(25))
     huge = HierarchyRecipe((l1, layer("P", 2, ActivationSpec(("L1",), "pattern", levels=2), ModulesSpec(("L1",)))))
