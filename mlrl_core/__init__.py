@@ -12,7 +12,7 @@ from .module import LearningModule
 from .persistence import CheckpointError, load, save
 from .planning import Plan, value_iteration
 from .recipe import HierarchyRecipe
-from .recipe_build import build, construction, recipe_of
+from .recipe_build import auto_construction, build, recipe_of
 from .spaces import LOST, Grid, Product, StateSpace, Union
 from .task import TaskRunner, targets_of, task_path
 from .trace import Trace, TraceStep
@@ -53,7 +53,7 @@ __all__ = [
     "Variable",
     "assign_modules",
     "build",
-    "construction",
+    "auto_construction",
     "load",
     "recipe_of",
     "save",

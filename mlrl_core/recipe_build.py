@@ -193,7 +193,7 @@ def variables_of(hierarchy: Hierarchy) -> tuple[Variable, ...]:
     return tuple(out.values())
 
 
-def construction(recipe: HierarchyRecipe, variables: Variables, rng: np.random.Generator) -> AutoConstruction:
+def auto_construction(recipe: HierarchyRecipe, variables: Variables, rng: np.random.Generator) -> AutoConstruction:
     """S3's learning stage for a recipe that declares the bottom layer and an `auto` block."""
     if recipe.auto is None:
         raise RecipeError("auto", "missing; the recipe has no automatic construction to run (use build instead)")
@@ -220,4 +220,4 @@ def construction(recipe: HierarchyRecipe, variables: Variables, rng: np.random.G
     return AutoConstruction(build_space(spec.space, variables, f"{where}.space"), acts, recipe.auto, rng)
 
 
-__all__ = ["build", "build_space", "construction", "recipe_of", "variables_of"]
+__all__ = ["build", "build_space", "auto_construction", "recipe_of", "variables_of"]

@@ -1,29 +1,15 @@
-"""From a scenario file to the learning system's parts: the bottom state space and the construction config."""
+"""From a scenario file to the learning system's recipe: the bottom layer and the automatic construction.
+
+A scenario's `[bottom]`, `[hierarchy]` and `[learning]` tables map onto `mlrl_core.HierarchyRecipe`, so the lab
+builds every experiment through the same declarative description that save/load and the tests use.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
-from mlrl_core import ConstructionConfig, Grid, Primitive, StateSpace, Union, Variable, wheel_labels
+from mlrl_core import ConstructionConfig, HierarchyRecipe, Primitive, wheel_labels
+from mlrl_core.recipe_specs import BottomSpec, GridSpec, LayerSpec, PrimitiveSpec, UnionSpec
 
 from .scenario import Scenario
-
-
-def bottom_space(scenario: Scenario, variables: Sequence[Variable]) -> StateSpace:
-    """The bottom layer's state space: one grid per logical sensor, joined as the scenario says."""
-    by_name = {v.name: v for v in variables}
-    grids = []
-    for spec in scenario.bottom.spaces:
-        missing = [n for n in spec.variables if n not in by_name]
-        if missing:
-            raise ValueError(
-                f"bottom.spaces '{spec.name}': unknown variables {missing}; the world has {sorted(by_name)}"
-            )
-        grids.append(Grid([by_name[n] for n in spec.variables], spec.bins, name=spec.name))
-    space: StateSpace = grids[0]
-    for g in grids[1:]:
-        space = Union(space, g)
-    return space
 
 
 def wheel_actions() -> Primitive:
@@ -46,3 +32,22 @@ def construction_config(scenario: Scenario, learning_scale: float = 1.0) -> Cons
         macro_timeout=h.macro_timeout,
         max_levels=h.max_levels,
     )
+
+
+def bottom_spec(scenario: Scenario) -> BottomSpec:
+    """The bottom layer's state space: one grid per logical sensor, joined in a union (S3's 9x9 x 2)."""
+    grids: list[BottomSpec] = [GridSpec(tuple(s.variables), s.bins, name=s.name) for s in scenario.bottom.spaces]
+    space = grids[0]
+    for g in grids[1:]:
+        space = UnionSpec(space, g)
+    return space
+
+
+def hierarchy_recipe(scenario: Scenario, learning_scale: float = 1.0) -> HierarchyRecipe:
+    """The scenario's hierarchy as a recipe: the bottom layer on the wheels, grown by the automatic construction."""
+    wheels = wheel_actions()
+    config = construction_config(scenario, learning_scale)
+    bottom = LayerSpec(
+        "L1", 1, bottom_spec(scenario), PrimitiveSpec(wheels.actuator, wheels.labels, wheels.rest), gamma=config.gamma
+    )
+    return HierarchyRecipe((bottom,), auto=config)

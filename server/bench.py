@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 
 import scenarios
-from mlrl_core import AutoConstruction, TransitionModel, assign_modules
+from mlrl_core import AutoConstruction, TransitionModel, assign_modules, auto_construction
 from mlrl_core.adapter import EnvDriver
-from scenarios.recipe import bottom_space, construction_config, wheel_actions
+from scenarios.recipe import hierarchy_recipe, wheel_actions
 from server import bench_core
 
 S5 = "kicker"
@@ -49,8 +49,9 @@ def physics_only(steps: int, seed: int = 0) -> float:
 
 def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruction:
     s = scenarios.load_scenario(scenario)
-    config = replace(construction_config(s), steps=(NEVER,))
-    return AutoConstruction(bottom_space(s, env.variables), wheel_actions(), config, np.random.default_rng(seed))
+    recipe = hierarchy_recipe(s)
+    recipe = replace(recipe, auto=replace(recipe.auto, steps=(NEVER,)))
+    return auto_construction(recipe, env.variables, np.random.default_rng(seed))
 
 
 def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:

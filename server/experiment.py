@@ -11,9 +11,9 @@ from typing import Any
 import numpy as np
 
 import scenarios
-from mlrl_core import AutoConstruction, Hierarchy, Observation, TaskRunner
+from mlrl_core import Hierarchy, Observation, TaskRunner, auto_construction
 from mlrl_core.adapter import EnvDriver
-from scenarios.recipe import bottom_space, construction_config, wheel_actions
+from scenarios.recipe import hierarchy_recipe, wheel_actions
 from scenarios.scenario import Scenario
 
 WHEELS = wheel_actions().actuator
@@ -27,13 +27,9 @@ class Experiment:
         self.seed = seed
         self.env = scenarios.make_env(self.scenario, seed=seed)
         self.world = self.env.unwrapped
-        self.config = construction_config(self.scenario, learning_scale)
-        self.builder = AutoConstruction(
-            bottom_space(self.scenario, self.world.variables),
-            wheel_actions(),
-            self.config,
-            np.random.default_rng(seed),
-        )
+        self.recipe = hierarchy_recipe(self.scenario, learning_scale)
+        self.builder = auto_construction(self.recipe, self.world.variables, np.random.default_rng(seed))
+        self.config = self.builder.config
         self.driver = EnvDriver(self.env, self.world.named, lambda commands: commands[WHEELS])
         self.driver.reset(seed=seed)
         self._runner: TaskRunner | None = None

@@ -21,7 +21,7 @@ from mlrl_core.recipe import (
     RecipeError,
     UnionSpec,
 )
-from mlrl_core.recipe_build import build, construction, recipe_of
+from mlrl_core.recipe_build import auto_construction, build, recipe_of
 from mlrl_core.recipe_dict import from_dict, to_dict
 
 from .test_construction import CONFIG
@@ -196,7 +196,7 @@ def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None
         "L1", 1, GridSpec(("x", "y"), 9, name="cell"), PrimitiveSpec("move", ("N", "S", "E", "W", "stay"), 4)
     )
     recipe = HierarchyRecipe((bottom,), auto=CONFIG)
-    builder = construction(recipe, world.variables, np.random.default_rng(0))
+    builder = auto_construction(recipe, world.variables, np.random.default_rng(0))
     obs = world.reset()
     while not builder.done:
         obs = world.step(builder.act(obs))
@@ -208,9 +208,9 @@ def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None
         assert (a.id, a.n_states, a.actions.n) == (b.id, b.n_states, b.actions.n)
         assert [m.goal for m in a.modules] == [m.goal for m in b.modules]
     with pytest.raises(RecipeError, match=r"layers: an auto recipe declares the bottom layer only; .* got \d+ layers"):
-        construction(described, world.variables, np.random.default_rng(0))
+        auto_construction(described, world.variables, np.random.default_rng(0))
     with pytest.raises(RecipeError, match=r"^layers\[0\] \('L1'\)\.gamma: 0.5 differs from auto.gamma 0.9"):
-        construction(
+        auto_construction(
             HierarchyRecipe((LayerSpec("L1", 1, bottom.space, bottom.actions, gamma=0.5),), CONFIG),
             world.variables,
             None,
