@@ -119,7 +119,7 @@ class ViewerPanels:
         self._set(self.learning_button, "icon", icon)
         busy = phase in ("running_task", "crashed")
         self._set(self.learning_button, "disabled", busy or not command)
-        self._set(self.task_button, "disabled", busy)
+        self._set(self.task_button, "disabled", phase != "ready")  # tasks run on a built hierarchy
 
     def show_hierarchy(self, structure: Mapping[str, Any] | None, activations: Mapping[str, Any] | None) -> None:
         """Redraw the bars and the graph from the structure and the latest activations."""

@@ -63,7 +63,8 @@ function showLab(state) {
   const button = $("learning-button");
   button.textContent = action.label;
   button.disabled = !action.command || phase === "running_task" || phase === "crashed";
-  $("task-button").disabled = taskRunning || phase === "running_task" || phase === "crashed";
+  // Tasks run on a built hierarchy: the button waits for the end of the learning stage.
+  $("task-button").disabled = taskRunning || phase !== "ready";
 
   if (state.viewer_url) {
     const frame = $("viewer");
