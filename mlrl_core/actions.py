@@ -92,6 +92,8 @@ class Parallel:
         """The action that makes `choices`, one per group."""
         action = 0
         for g, c in zip(self.groups, choices, strict=True):
+            if not 0 <= c < g.n:
+                raise ValueError(f"choice {c} is outside {g.name}'s {g.n} actions")
             action = action * g.n + c
         return action
 

@@ -62,16 +62,18 @@ class EnvDriver:
             obs = self.to_variables(raw)
             taken += 1
             if terminated:
-                builder.conclude(obs)  # the transition into a terminal state is experience too
-            if terminated or truncated:
+                builder.conclude(obs)  # the transition into a terminal state is experience too; drops held actions
+            elif truncated:
                 builder.interrupt()
+            if terminated or truncated:
                 obs = self.reset()
         self.obs = obs
         return taken
 
     def step(self, runner: TaskRunner) -> tuple[bool, float, dict[str, Any]]:
         """One control step of `runner`: (episode ended, reward, info)."""
-        assert self.obs is not None, "reset the driver first"
+        if self.obs is None:
+            raise RuntimeError("reset the driver before stepping it")
         raw, reward, terminated, truncated, info = self.env.step(self.to_action(runner.act(self.obs)))
         self.obs = self.to_variables(raw)
         return terminated or truncated, float(reward), info

@@ -75,8 +75,8 @@ def assign_modules(layer: Layer, theta_cover: float, min_visits: int) -> list[st
         s = int(s)
         if visits[s] < min_visits:
             break
-        if s == none:
-            continue
+        if s == none or not layer.observes(s):
+            continue  # "not seen" is no place to reach
         best = float(layer.values[s].max()) if layer.n_modules else 0.0
         if best >= theta_cover:
             continue

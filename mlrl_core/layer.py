@@ -109,7 +109,9 @@ class Layer:
     def observe(self, s: int, a: int, s_next: int) -> None:
         """Learn from one (macro) transition, for every module of the layer at once."""
         self.model.record(s, a, s_next)
-        if not self.learner.observe(s, a, s_next, self._goals, self.gamma, self._plan):
+        if self.learner.observe(s, a, s_next, self._goals, self.gamma, self._plan):
+            self._update_winner(np.array([s]))  # the learner changed row s in place
+        else:
             self.stale += 1
 
     def refresh(self) -> bool:
@@ -124,10 +126,14 @@ class Layer:
         self._plan = self.learner.plan(self.model, self._goals, self.gamma, self._plan)
         self.replans += 1
         self.stale = 0
-        values = self._plan.values
-        best = values.argmax(axis=1) if self.n_modules else np.zeros(self.n_states, dtype=np.int64)
-        self.winner = np.where(values.max(axis=1, initial=0.0) > 0.0, best, self.n_modules)
+        self._update_winner(np.arange(self.n_states))
         return self._plan
+
+    def _update_winner(self, rows: np.ndarray) -> None:
+        """The module with the highest g in each of `rows`; `n_modules` (none) where every g is 0."""
+        values = self._plan.values[rows]
+        best = values.argmax(axis=1) if self.n_modules else np.zeros(len(rows), dtype=np.int64)
+        self.winner[rows] = np.where(values.max(axis=1, initial=0.0) > 0.0, best, self.n_modules)
 
     @property
     def plan_state(self) -> Plan:

@@ -25,6 +25,9 @@ class TransitionModel:
 
     def record(self, s: int, a: int, s_next: int) -> None:
         """Count one transition s --a--> s_next."""
+        n = self.n_states
+        if not (0 <= s < n and 0 <= s_next < n and 0 <= a < self.n_actions):
+            raise ValueError(f"transition ({s}, {a}, {s_next}) lies outside {n} states x {self.n_actions} actions")
         key = (s * self.n_actions + a) * self.n_states + s_next
         self._counts[key] = self._counts.get(key, 0) + 1
         self.visits[s] += 1

@@ -2,7 +2,7 @@
 
 The paper's bottom layers tessellate an object's image centroid into a 9x9 grid (S3). `Union` joins the
 perspective and the omni camera's grids into the monolithic 162-state space of S3. Higher layers build their
-state from lower modules' goal activations instead (see `winner.py`).
+state from lower modules' goal activations instead (see `activation.py`).
 """
 
 from __future__ import annotations

@@ -88,7 +88,7 @@ def learn_layer(
     n = 0
     for instr in instructions:
         for s, a, s_next in macro_transitions(states_of(instr.observations), instr.actions, hold_timeout):
-            layer.model.record(s, a, s_next)
+            layer.observe(s, a, s_next)
             n += 1
     return n
 

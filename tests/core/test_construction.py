@@ -117,3 +117,16 @@ def test_bad_config_is_named() -> None:
         ConstructionConfig(theta_cover=0.0)
     with pytest.raises(ValueError, match="steps"):
         ConstructionConfig(steps=())
+
+
+def test_assignment_gives_no_module_to_the_not_seen_state() -> None:
+    from mlrl_core import Grid, Layer, Primitive, Variable
+
+    layer = Layer("B", 1, Grid([Variable("x", 0, 3)], 3, lost=True, name="x"), Primitive("m", ("-", "+")), gamma=0.9)
+    for _ in range(10):
+        layer.observe(3, 0, 3)  # the robot sees nothing, often
+        layer.observe(0, 1, 1)
+        layer.observe(1, 1, 2)
+    log = assign_modules(layer, 0.8, min_visits=5)
+    assert all("not seen" not in line for line in log)
+    assert sorted(next(iter(m.goal)) for m in layer.modules) == [0, 1]

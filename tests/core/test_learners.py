@@ -65,3 +65,20 @@ def test_learner_names() -> None:
     assert make_learner("q_learning").kind == "q_learning"
     with pytest.raises(ValueError, match="learner must be one of"):
         make_learner("sarsa")
+
+
+def test_online_q_learning_keeps_the_winner_up_to_date() -> None:
+    ql = corridor(QLearning(alpha=1.0), goals=(0, 5))
+    ql.plan()
+    assert ql.winner[1] == 2  # nothing learned yet: no module active
+    ql.observe(1, 0, 0)
+    assert ql.winner[1] == 0  # module 0's goal is one step away now
+    ql.observe(4, 1, 5)
+    assert ql.winner[4] == 1
+
+
+def test_a_transition_outside_the_layer_is_refused() -> None:
+    mb = corridor(ModelBased())
+    with pytest.raises(ValueError, match=r"transition \(-1, 0, 1\) lies outside 8 states x 2 actions"):
+        mb.observe(-1, 0, 1)
+    assert mb.model.total == 0

@@ -42,6 +42,8 @@ def test_parallel_activation_does_pick_and_place(pickplace) -> None:
 def test_parallel_splits_and_joins() -> None:
     p = Parallel((MOVER, GRIPPER))
     assert p.n == 6 and p.split(5) == (2, 1) and p.join((2, 1)) == 5
+    with pytest.raises(ValueError, match="choice 3 is outside gripper"):
+        p.join((0, 3))
     assert p.describe(p.join((0, 1))) == "mover left + gripper close"
     with pytest.raises(ValueError, match="at least two groups"):
         Parallel((MOVER,))
