@@ -74,6 +74,8 @@ class Activation:
         self._radix = [c + 1 for c in counts]
         ids = "+".join(src.id for src in self.sources)
         self.name = name or f"{mode} of {ids}"
+        for src in self.sources:  # the sizes above count the sources' modules, so those must not change now
+            src.read_by.append(self.name)
 
     @property
     def modules(self) -> list[str]:

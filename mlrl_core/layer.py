@@ -47,6 +47,8 @@ class Layer:
         self.replans = 0
         self.stale = 0
         """Transitions recorded since the last replan."""
+        self.read_by: list[str] = []
+        """Names of the Activation spaces built on this layer's modules; while any exists the modules are fixed."""
 
     @property
     def reads_observation(self) -> bool:
@@ -94,6 +96,8 @@ class Layer:
         before using its values."""
         if not goal or min(goal) < 0 or max(goal) >= self.n_states:
             raise ValueError(f"goal {sorted(goal)} lies outside layer {self.id}'s {self.n_states} states")
+        if self.read_by:
+            raise ValueError(f"layer {self.id}'s modules are fixed: {self.read_by} reads them")
         k = self.n_modules
         module_id = f"{self.id}.{name or f'm{k}'}"
         if any(m.id == module_id for m in self.modules):

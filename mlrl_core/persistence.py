@@ -345,6 +345,13 @@ def _check_consistent(name: str, layer: Layer, arrays: dict[str, np.ndarray]) ->
             "values and q must be finite",
         ),
         (bool(np.all((arrays["winner"] >= 0) & (arrays["winner"] <= m))), "winner", f"must lie in [0, {m}]"),
+        (
+            bool(np.all((arrays["values"] >= 0.0) & (arrays["values"] <= 1.0))),
+            "values",
+            "goal state activations must lie in [0, 1]",
+        ),
+        (bool(np.all(arrays["values"][arrays["goal_mask"]] == 1.0)), "values", "must be 1 on every module's goal"),
+        (bool(np.all((arrays["q"] >= 0.0) & (arrays["q"] <= 1.0))), "q", "action values must lie in [0, 1]"),
     ]
     for ok, key, problem in problems:
         if not ok:
@@ -355,6 +362,8 @@ def _check_consistent(name: str, layer: Layer, arrays: dict[str, np.ndarray]) ->
         t = arrays["transitions"]
         if not np.all((t >= 0) & (t < np.array([n, a, n]))):
             raise CheckpointError(name, "transitions", f"must be (state < {n}, action < {a}, next state < {n}) rows")
+        if len(t) != int(arrays["total"]):
+            raise CheckpointError(name, "transitions", f"holds {len(t)} transitions, the counts {int(arrays['total'])}")
 
 
 def _restore(layer: Layer, arrays: dict[str, np.ndarray], counters: dict[str, int]) -> None:

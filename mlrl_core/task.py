@@ -32,22 +32,26 @@ class TaskTarget:
     q: np.ndarray
 
 
-def task_path(hierarchy: Hierarchy) -> list[Layer]:
-    """The layers a task descends through, top first: the top layer, then the layer its modules activate, ..."""
-    path = [hierarchy.top]
+def task_path(hierarchy: Hierarchy, target: dict[str, int], top: str | None = None) -> list[Layer]:
+    """The layers a task descends through, top first: the top layer (or `top`), then among the layers whose modules
+    it activates the one with a module whose goal holds the target (else the first that places it), and so on."""
+    path = [hierarchy.layer(top) if top else hierarchy.top]
     while isinstance(path[-1].actions, Modules):
-        path.append(hierarchy.layer(path[-1].actions.modules[0].layer_id))
+        lower = [hierarchy.layer(i) for i in dict.fromkeys(m.layer_id for m in path[-1].actions.modules)]
+        holds = [la for la in lower if la.module_by_goal(target[la.id]) is not None]
+        places = [la for la in lower if la.observes(target[la.id])]
+        path.append((holds or places or lower)[0])
     return path
 
 
-def targets_of(hierarchy: Hierarchy, target: Observation, path: list[Layer] | None = None) -> list[TaskTarget]:
+def targets_of(hierarchy: Hierarchy, target: Observation, top: str | None = None) -> list[TaskTarget]:
     """The task's target at every layer of its path where the target can be placed, top first.
 
     A layer above may not place it: at a terminal state no lower module is active, so the winner reads "none",
     and such a layer cannot lead there; control then starts lower down.
     """
     states = hierarchy.states(target)
-    path = path or task_path(hierarchy)
+    path = task_path(hierarchy, states, top)
     if states[path[-1].id] == LOST:
         raise ValueError(f"the target observation cannot be placed in layer {path[-1].id}'s state space")
     out = []
@@ -68,9 +72,18 @@ def targets_of(hierarchy: Hierarchy, target: Observation, path: list[Layer] | No
 class TaskRunner:
     """Executes one task on a built hierarchy, one control step at a time."""
 
-    def __init__(self, hierarchy: Hierarchy, target: Observation, timeouts: Timeouts, rng: np.random.Generator):
+    def __init__(
+        self,
+        hierarchy: Hierarchy,
+        target: Observation,
+        timeouts: Timeouts,
+        rng: np.random.Generator,
+        *,
+        top: str | None = None,
+    ) -> None:
+        """`top` names the layer that stands for the task, where a hierarchy holds several tasks (S6)."""
         self.hierarchy = hierarchy
-        self.targets = targets_of(hierarchy, target)
+        self.targets = targets_of(hierarchy, target, top)
         self.controller = Controller(hierarchy, timeouts, rng)
         self._rest = rest_commands(hierarchy)
         self.depth = -1

@@ -65,9 +65,13 @@ class PerspectiveCamera:
         self._min_area = spec.min_area_px / (spec.width * spec.height)
         self._u_max = 0.5 / self.kx  # |X / Z| at the image's side edges
         self._v_max = 0.5 / self.ky
+        self._uv_max = np.array(((self._u_max,), (self._v_max,)))
         # Widest bearing off the heading that any pixel sees: the bottom corners of a pitched image reach past
         # half the horizontal field of view.
         corners = np.array([(sx * self._u_max, sy * self._v_max, 1.0) for sx in (-1, 1) for sy in (-1, 1)])
+        self._rhs = np.zeros((4, 8))
+        """`project_frame`'s camera matrix, refilled each call: only its pose entries change."""
+        self._rhs[3, 6] = -1.0
         fwd = self._cp * corners[:, 2] - self._sp * corners[:, 1]
         self._half_azimuth = float(np.arctan2(np.abs(corners[:, 0]), fwd).max()) + 1e-3
 
@@ -88,19 +92,26 @@ class PerspectiveCamera:
         cx, cy = (float(c) for c in pts[:, :2].mean(axis=0))
         radius = float(np.hypot(pts[:, 0] - cx, pts[:, 1] - cy).max())
         # Image area of a small patch is f^2 * A * n.(c - p) / Z^3; fold f^2 (in image fractions) into the areas.
-        return PerspectiveTarget(np.ascontiguousarray(lhs), surfaces.areas * self.kx * self.ky, (cx, cy), radius)
+        return PerspectiveTarget(np.ascontiguousarray(lhs.T), surfaces.areas * self.kx * self.ky, (cx, cy), radius)
 
     def centroid(
-        self, target: PerspectiveTarget, x: float, y: float, heading: float, occluders: Sequence[Occluder] = ()
+        self,
+        target: PerspectiveTarget,
+        x: float,
+        y: float,
+        heading: float,
+        occluders: Sequence[Occluder] = (),
+        frame: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> tuple[float, float] | None:
         """The image centroid of the part of `target` in view from robot pose (x, y, heading), or None.
 
         Same answer as `project`, but a target wholly beside the field of view is rejected in a few microseconds,
-        which is most steps of a random walk.
+        which is most steps of a random walk. `frame` is `self.frame(x, y, heading)` when the caller has it.
         """
         if not self.in_view(target, x, y, heading, target.centre):
             return None
-        return self.project(target, x, y, heading, occluders)
+        eye, rot = frame if frame is not None else self.frame(x, y, heading)
+        return self.project_frame(target, eye, rot, occluders)
 
     def project(
         self,
@@ -124,28 +135,37 @@ class PerspectiveCamera:
         self, target: PerspectiveTarget, eye: np.ndarray, rot: np.ndarray, occluders: Sequence[Occluder] = ()
     ) -> tuple[float, float] | None:
         """`project` from a camera eye (3,) and rotation (3, 3) given in the target's own frame."""
-        rhs = np.zeros((8, 4))
-        rhs[0:3, 0:3] = rot.T
-        rhs[7, 0:3] = -(rot @ eye)
-        rhs[3:6, 3] = eye
-        rhs[6, 3] = -1.0
-        cam = target.lhs @ rhs  # columns: right, down, forward (camera frame) and n . (eye - p)
-        z = cam[:, 2]
+        rhs = self._rhs  # rows: right, down, forward (camera frame) and n . (eye - p), over columns [p, n, n.p, 1]
+        rhs[0:3, 0:3] = rot
+        rhs[0:3, 7] = -(rot @ eye)
+        rhs[3, 3:6] = eye
+        # One row per camera coordinate keeps every per-point array below contiguous (a column of an (N, 4)
+        # product would be strided); the products and so the centroids are the same to the bit.
+        cam = rhs @ target.lhs
+        z = cam[2]
         inv = 1.0 / np.maximum(z, self.spec.near)
-        u = cam[:, 0] * inv
-        v = cam[:, 1] * inv
-        keep = (cam[:, 3] > 0.0) & (z > self.spec.near) & (np.abs(u) <= self._u_max) & (np.abs(v) <= self._v_max)
+        uv = cam[0:2] * inv
+        u, v = uv
+        inside = np.abs(uv) <= self._uv_max
+        keep = (cam[3] > 0.0) & (z > self.spec.near) & inside[0] & inside[1]
         for occ in occluders:
-            keep &= ~occ.hides(cam[:, 0:3])
-        w = target.areas * cam[:, 3] * (inv * inv * inv) * keep
-        total = w.sum()
+            keep &= ~occ.hides(cam[0:3])
+        w = target.areas * cam[3] * (inv * inv * inv) * keep
+        total = float(w.sum())
         if total < self._min_area:
             return None
         return (0.5 + self.kx * float(w @ u) / total, 0.5 + self.ky * float(w @ v) / total)
 
-    def frame_in(self, x: float, y: float, heading: float, pose: tuple[float, float, float]) -> tuple:
+    def frame_in(
+        self,
+        x: float,
+        y: float,
+        heading: float,
+        pose: tuple[float, float, float],
+        frame: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> tuple:
         """The camera's eye and rotation expressed in the frame of a body at planar `pose` (x, y, yaw)."""
-        eye, rot = self.frame(x, y, heading)
+        eye, rot = frame if frame is not None else self.frame(x, y, heading)
         ox, oy, oh = pose
         c, s = math.cos(oh), math.sin(oh)
         dx, dy = eye[0] - ox, eye[1] - oy
@@ -170,7 +190,8 @@ class Occluder:
     """Something opaque that can stand between the camera and an object: it hides the points behind it."""
 
     def hides(self, pts: np.ndarray) -> np.ndarray:
-        """Bool (N,): which camera-frame points (N, 3) are hidden from the camera's optical centre."""
+        """Bool (N,): which camera-frame points, given as rows of coordinates (3, N), are hidden from the camera's
+        optical centre."""
         raise NotImplementedError
 
 
@@ -183,8 +204,8 @@ class SphereOccluder(Occluder):
         self.cc = float(centre @ centre)
 
     def hides(self, pts: np.ndarray) -> np.ndarray:
-        pc = pts @ self.c
-        pp = np.einsum("ij,ij->i", pts, pts)
+        pc = self.c @ pts
+        pp = np.einsum("ij,ij->j", pts, pts)
         # Closest approach of the ray 0 -> p to the centre lies between the eye and the point, within the radius.
         return (pc > 0.0) & (pc < pp) & (self.cc * pp - pc * pc < self.r2 * pp)
 
@@ -198,20 +219,21 @@ class BoxOccluder(Occluder):
         self.half = half
 
     def hides(self, pts: np.ndarray) -> np.ndarray:
-        d = pts @ self.axes.T  # (N, 3): the ray direction's component on each axis, the ray being t * p, t in [0, 1]
+        d = self.axes @ pts  # (3, N): the ray direction's component on each axis, the ray being t * p, t in [0, 1]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t1 = (self.c - self.half) / d
-            t2 = (self.c + self.half) / d
-        lo = np.nan_to_num(np.minimum(t1, t2), nan=-np.inf).max(axis=1)
-        hi = np.nan_to_num(np.maximum(t1, t2), nan=np.inf).min(axis=1)
+            t1 = (self.c - self.half)[:, None] / d
+            t2 = (self.c + self.half)[:, None] / d
+        lo = np.nan_to_num(np.minimum(t1, t2), nan=-np.inf).max(axis=0)
+        hi = np.nan_to_num(np.maximum(t1, t2), nan=np.inf).min(axis=0)
         return (lo < hi) & (hi > 0.0) & (lo < 0.999)
 
 
 @dataclass(frozen=True)
 class PerspectiveTarget:
-    """An object's surface samples packed for `PerspectiveCamera.centroid`: rows [p, n, n . p, 1], and areas."""
+    """An object's surface samples packed for `PerspectiveCamera.centroid`: columns [p, n, n . p, 1], and areas."""
 
     lhs: np.ndarray
+    """(8, N): one column per surface point."""
     areas: np.ndarray
     centre: tuple[float, float]
     radius: float
@@ -232,26 +254,75 @@ class OmniCamera:
         """Pack `surfaces` as rows [x, y, 1], so one product per step gives every point in the robot's frame."""
         pts = surfaces.points
         lhs = np.column_stack([pts[:, 0], pts[:, 1], np.ones(len(pts))])
-        return OmniTarget(np.ascontiguousarray(lhs), surfaces.areas)
+        areas = np.ascontiguousarray(surfaces.areas, dtype=np.float64)
+        cx, cy = (float(c) for c in pts[:, :2].mean(axis=0))
+        reach = float(np.hypot(pts[:, 0] - cx, pts[:, 1] - cy).max())
+        total = float((areas * np.ones(len(areas), dtype=bool)).sum())  # the sum `centroid` takes with all in range
+        return OmniTarget(np.ascontiguousarray(lhs), areas, ((0, len(areas)),), ((cx, cy),), (reach,), (total,))
 
     def centroid(self, target: OmniTarget, x: float, y: float, heading: float) -> tuple[float, float] | None:
         """Area-weighted image centroid of the target's points within range, or None if none are."""
+        return self.centroids(target, x, y, heading)[0]
+
+    def centroids(self, target: OmniTarget, x: float, y: float, heading: float) -> list[tuple[float, float] | None]:
+        """`centroid` of each object packed in `target` (see `OmniTarget.stack`), from one product for all."""
         ch, sh = math.cos(heading), math.sin(heading)
         rhs = np.array(((ch, -sh), (sh, ch), (-(x * ch + y * sh), x * sh - y * ch)))
         local = target.lhs @ rhs  # columns: forward, left
         rho = np.sqrt(np.einsum("ij,ij->i", local, local))
-        w = target.areas * (rho <= self.spec.max_range)
-        total = w.sum()
-        if total <= 0.0:
-            return None
-        fwd, left = (w * (0.5 / (rho + self.spec.half_radius_distance))) @ local / total  # r / rho per point
-        # Forward is up (y falls) and the robot's left is left in the image (x falls).
-        return (0.5 - float(left), 0.5 - float(fwd))
+        per_metre = 0.5 / (rho + self.spec.half_radius_distance)  # r / rho per point
+        max_range = self.spec.max_range
+        weighted: np.ndarray | None = None
+        out: list[tuple[float, float] | None] = []
+        for (a, b), (cx, cy), reach, total in zip(target.spans, target.centres, target.reaches, target.totals):
+            if math.hypot(x - cx, y - cy) + reach < max_range - 1e-6:
+                # Every point is in range (always so from the field, whose diagonal is shorter than the range):
+                # the mask would keep every area as it is, and its sum is the one taken once in `prepare`.
+                if weighted is None:
+                    weighted = target.areas * per_metre
+                wk = weighted[a:b]
+            else:
+                w = target.areas[a:b] * (rho[a:b] <= max_range)
+                total = float(w.sum())
+                if total <= 0.0:
+                    out.append(None)
+                    continue
+                wk = w * per_metre[a:b]
+            fwd, left = (wk @ local[a:b]).tolist()
+            # Forward is up (y falls) and the robot's left is left in the image (x falls).
+            out.append((0.5 - left / total, 0.5 - fwd / total))
+        return out
 
 
 @dataclass(frozen=True)
 class OmniTarget:
-    """An object's surface samples packed for `OmniCamera.centroid`: rows [x, y, 1], and areas."""
+    """Objects' surface samples packed for `OmniCamera.centroid`: rows [x, y, 1], and areas; each object's rows
+    are one span."""
 
     lhs: np.ndarray
     areas: np.ndarray
+    spans: tuple[tuple[int, int], ...]
+    """[start, stop) of each object's rows."""
+    centres: tuple[tuple[float, float], ...]
+    reaches: tuple[float, ...]
+    """Every point of an object lies within its reach of its centre on the ground, so from closer than
+    `max_range - reach` all are in range."""
+    totals: tuple[float, ...]
+    """The sum of each object's areas."""
+
+    @staticmethod
+    def stack(targets: Sequence[OmniTarget]) -> OmniTarget:
+        """One target holding every object of `targets`, so that one product per step serves them all."""
+        spans, at = [], 0
+        for t in targets:
+            for a, b in t.spans:
+                spans.append((at + a, at + b))
+            at += len(t.areas)
+        return OmniTarget(
+            np.ascontiguousarray(np.vstack([t.lhs for t in targets])),
+            np.ascontiguousarray(np.concatenate([t.areas for t in targets])),
+            tuple(spans),
+            tuple(c for t in targets for c in t.centres),
+            tuple(r for t in targets for r in t.reaches),
+            tuple(x for t in targets for x in t.totals),
+        )

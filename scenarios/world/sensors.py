@@ -25,6 +25,7 @@ from scenarios.world.cameras import (
     Occluder,
     OmniCamera,
     OmniSpec,
+    OmniTarget,
     PerspectiveCamera,
     PerspectiveSpec,
     PerspectiveTarget,
@@ -90,6 +91,8 @@ class SensorRig:
         self.omni = OmniCamera(spec.omni)
         self.kicker: KickerSpec | None = robot.kicker
         self._landmarks = [self._sight_goal(name, field, goal) for name, goal in goals.items()]
+        self._landmarks_omni = OmniTarget.stack([lm.omni for lm in self._landmarks])
+        """Every goal's omni samples in one target: one product per step sees them all."""
         self._ball_spec = ball
         self._ball = Mover("ball", self._ball_target(ball)) if ball is not None else None
         self._opponent_size: tuple[float, float, float] | None = None
@@ -184,26 +187,29 @@ class SensorRig:
         """The observation (float32, laid out as `obs_variables`) of a robot at (x, y, heading)."""
         persp, omni = self.perspective, self.omni
         ball, opp = placement.ball, placement.opponent
+        frame = persp.frame(x, y, heading)  # shared by every object's perspective image
         ball_occ = opp_occ = None
         if ball is not None or opp is not None:
-            ball_occ, opp_occ = self._occluders(x, y, heading, placement)
+            ball_occ, opp_occ = self._occluders(frame, placement)
         seen: list[tuple[float, float] | None] = []
         both = [o for o in (ball_occ, opp_occ) if o is not None]
-        for lm in self._landmarks:
-            seen.append(lm.see_persp(persp, x, y, heading, both))
-            seen.append(lm.see_omni(omni, x, y, heading))
+        in_omni = omni.centroids(self._landmarks_omni, x, y, heading) if self._landmarks else []
+        for lm, o in zip(self._landmarks, in_omni, strict=True):
+            seen.append(lm.see_persp(persp, x, y, heading, both, frame))
+            seen.append(o)
         if self._ball is not None:
             if ball is None:
                 seen += [None, None]
             else:
                 bpose = (ball[0], ball[1], 0.0)
-                seen.append(self._ball.see_persp(persp, x, y, heading, bpose, [opp_occ] if opp_occ else ()))
+                seen.append(self._ball.see_persp(persp, x, y, heading, bpose, [opp_occ] if opp_occ else (), frame))
                 seen.append(Mover.see_omni(omni, x, y, heading, ball))
         if self._opponent is not None:
             if opp is None:
                 seen += [None, None]
             else:
-                seen.append(self._opponent.see_persp(persp, x, y, heading, opp, [ball_occ] if ball_occ else ()))
+                occ = [ball_occ] if ball_occ else ()
+                seen.append(self._opponent.see_persp(persp, x, y, heading, opp, occ, frame))
                 seen.append(Mover.see_omni(omni, x, y, heading, (opp[0], opp[1])))
         if self._rng is not None and (self.noise_std > 0.0 or self.dropout > 0.0):
             seen = self._degrade(seen)
@@ -224,10 +230,10 @@ class SensorRig:
         return np.array(vals, dtype=np.float32)
 
     def _occluders(
-        self, x: float, y: float, heading: float, placement: Placement
+        self, frame: tuple[np.ndarray, np.ndarray], placement: Placement
     ) -> tuple[Occluder | None, Occluder | None]:
-        """The ball and the opponent as occluders in the perspective camera's frame, when they stand in front."""
-        eye, rot = self.perspective.frame(x, y, heading)
+        """The ball and the opponent as occluders in the perspective camera's `frame`, when they stand in front."""
+        eye, rot = frame
         ball_occ = opp_occ = None
         if placement.ball is not None and self._ball_spec is not None:
             r = self._ball_spec.radius

@@ -10,6 +10,7 @@ its surface samples, as it is large and near the image rim.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,6 +21,8 @@ from scenarios.world.cameras import Occluder, OmniCamera, OmniTarget, Perspectiv
 
 Pose2D = tuple[float, float, float]
 Centroid = tuple[float, float] | None
+Frame = tuple[np.ndarray, np.ndarray]
+"""A perspective camera's eye and rotation (`PerspectiveCamera.frame`)."""
 
 
 @dataclass(frozen=True)
@@ -31,10 +34,16 @@ class Landmark:
     omni: OmniTarget
 
     def see_persp(
-        self, cam: PerspectiveCamera, x: float, y: float, h: float, occluders: Sequence[Occluder]
+        self,
+        cam: PerspectiveCamera,
+        x: float,
+        y: float,
+        h: float,
+        occluders: Sequence[Occluder],
+        frame: Frame | None = None,
     ) -> Centroid:
-        """Its centroid in the perspective image from robot pose (x, y, h)."""
-        return cam.centroid(self.persp, x, y, h, occluders)
+        """Its centroid in the perspective image from robot pose (x, y, h); `frame` is `cam.frame(x, y, h)`."""
+        return cam.centroid(self.persp, x, y, h, occluders, frame)
 
     def see_omni(self, cam: OmniCamera, x: float, y: float, h: float) -> Centroid:
         """Its centroid in the omni image."""
@@ -49,12 +58,19 @@ class Mover:
     persp: PerspectiveTarget
 
     def see_persp(
-        self, cam: PerspectiveCamera, x: float, y: float, h: float, pose: Pose2D, occluders: Sequence[Occluder]
+        self,
+        cam: PerspectiveCamera,
+        x: float,
+        y: float,
+        h: float,
+        pose: Pose2D,
+        occluders: Sequence[Occluder],
+        frame: Frame | None = None,
     ) -> Centroid:
         """Its centroid in the perspective image when it stands at `pose`, from robot pose (x, y, h)."""
         if not cam.in_view(self.persp, x, y, h, (pose[0], pose[1])):
             return None
-        eye, rot = cam.frame_in(x, y, h, pose)
+        eye, rot = cam.frame_in(x, y, h, pose, frame)
         return cam.project_frame(self.persp, eye, rot, occluders)
 
     @staticmethod
@@ -73,7 +89,7 @@ def mover_target(cam: PerspectiveCamera, surfaces_local) -> PerspectiveTarget:  
     """Pack a mover's local samples; its quick-reject circle is centred on its own origin."""
     packed = cam.prepare(surfaces_local)
     radius = float(np.hypot(surfaces_local.points[:, 0], surfaces_local.points[:, 1]).max())
-    return PerspectiveTarget(packed.lhs, packed.areas, (0.0, 0.0), radius)
+    return dataclasses.replace(packed, centre=(0.0, 0.0), radius=radius)
 
 
 def omni_polar(cam: OmniCamera, centroid: tuple[float, float]) -> tuple[float, float]:

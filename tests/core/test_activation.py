@@ -102,3 +102,37 @@ def test_layer_observes() -> None:
     a = corridor_layer("A", "a", [0])
     assert a.observes(2) and not a.observes(5) and not a.observes(LOST)
     assert np.all(a.values[:5, 0] > 0)
+
+
+def test_a_source_layer_gets_no_new_modules_once_read() -> None:
+    a = corridor_layer("A", "a", [0, 4])
+    Activation([a], "winner")
+    with pytest.raises(ValueError, match="modules are fixed"):
+        a.add_module(frozenset({2}))
+    assert a.n_modules == 2
+
+
+def test_a_task_descends_into_the_lower_layer_that_holds_its_target() -> None:
+    import numpy as np
+
+    from mlrl_core import Hierarchy, Modules, TaskRunner, Timeouts
+
+    persp = corridor_layer("P", "ball_persp", [1, 3])
+    omni = corridor_layer("O", "ball_omni", [0, 4])
+    upper = Layer(
+        "U", 2, Activation([persp, omni], "complementary"), Modules(tuple(persp.modules + omni.modules)), gamma=0.9
+    )
+    h = Hierarchy([persp, omni])
+    h.add(upper)
+    lost_in_persp = {"ball_persp": math.nan, "ball_omni": 4.5}  # only the omni camera sees the ball
+    runner = TaskRunner(h, lost_in_persp, Timeouts(), np.random.default_rng(0))
+    assert [t.layer.id for t in runner.targets] == ["U", "O"]
+    assert runner.targets[-1].label == "O.m1"
+    seen_in_persp = {"ball_persp": 3.5, "ball_omni": 4.5}
+    assert [t.layer.id for t in TaskRunner(h, seen_in_persp, Timeouts(), np.random.default_rng(0)).targets] == [
+        "U",
+        "P",
+    ]
+    assert [
+        t.layer.id for t in TaskRunner(h, seen_in_persp, Timeouts(), np.random.default_rng(0), top="P").targets
+    ] == ["P"]

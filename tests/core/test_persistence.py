@@ -3,13 +3,14 @@
 import hashlib
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from mlrl_core import AutoConstruction, TaskRunner, Variable
+from mlrl_core import AutoConstruction, ConstructionConfig, TaskRunner, Variable
 from mlrl_core import persistence as persistence_module
 from mlrl_core.persistence import SCHEMA_VERSION, CheckpointError, load, save
 from mlrl_core.recipe import (
@@ -358,3 +359,31 @@ def test_a_save_interrupted_between_its_renames_is_reported(folder) -> None:
         load(folder)
     shutil.move(backup, folder)
     assert load(folder)[1] == RUN
+
+
+@pytest.mark.parametrize(
+    ("key", "mutate", "message"),
+    [
+        ("values", lambda a: a.__setitem__("values", a["values"] * 5.0), "goal state activations must lie in [0, 1]"),
+        ("values", lambda a: a.__setitem__("values", np.where(a["goal_mask"], 0.5, a["values"])), "must be 1 on"),
+        ("q", lambda a: a.__setitem__("q", a["q"] - 2.0), "action values must lie in [0, 1]"),
+    ],
+)
+def test_learned_values_out_of_range_are_refused(tmp_path, key, mutate, message) -> None:  # type: ignore[no-untyped-def]
+    from mlrl_core.persistence import layer_arrays
+
+    world = RoomsWorld(5, seed=0)
+    config = ConstructionConfig(steps=(2000, 1000), hold_timeout=3, macro_timeout=10)
+    builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
+    obs = world.reset()
+    while not builder.done:
+        obs = world.step(builder.act(obs))
+    folder = tmp_path / "ckpt"
+    save(builder.hierarchy, folder)
+    layer_file = next(folder.glob("layer-*.npz"))
+    arrays = dict(np.load(layer_file, allow_pickle=False))
+    assert set(arrays) >= set(layer_arrays(builder.hierarchy.bottom))
+    mutate(arrays)
+    np.savez(layer_file, **arrays)
+    with pytest.raises(CheckpointError, match=re.escape(message)):
+        load(folder)
