@@ -8,6 +8,7 @@ answering when the worker has died.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import threading
 from collections.abc import Callable
@@ -67,6 +68,7 @@ class Lab:
         self.viewer_url = viewer_url
         self.worker_restarts = 0
         self.tasks = TaskRegistry()
+        self._button_seeds = itertools.count(1)
         self._control = threading.Lock()  # one load() or stop() at a time
         self._lock = threading.RLock()  # guards the fields below; never held while waiting for a process
         self._handle: WorkerHandle | None = None
@@ -241,7 +243,8 @@ class Lab:
         if kind == "learning":
             self.learning(arg)
         elif kind == "task":
-            self.run_task(arg)
+            # A person pressed the button: watchable (real time), and a new start each press.
+            self.run_task(arg, seed=next(self._button_seeds), realtime=True)
         else:
             raise UnknownName("command", kind, ("learning", "task"))
 

@@ -13,12 +13,12 @@ from typing import Any
 import numpy as np
 import viser
 
+import scenarios
 from server.viewer_graph import activation_bars_html, layer_graph_html
 
 Command = tuple[str, str]
 CommandHandler = Callable[[Command], None]
 
-REACH_GOAL_TASK = "reach_goal_front"
 CAMERA_SHAPE = (240, 320, 3)
 
 # The learning button's label and the command it sends, by phase. The names are the REST learning commands.
@@ -75,8 +75,12 @@ class ViewerPanels:
             self.progress_bar = gui.add_progress_bar(0.0, color="blue")
             self.progress = gui.add_html(progress_html("idle", {}))
             self.learning_button = gui.add_button(_LEARNING_DEFAULT[0], icon=_LEARNING_DEFAULT[2], color="indigo")
+            self.task_choice = gui.add_dropdown("Task", options=("(no scenario yet)",), disabled=True)
             self.task_button = gui.add_button(
-                "Reach the goal", icon=viser.Icon.TARGET_ARROW, color="teal", hint="Run task reach_goal_front once"
+                "Run the task",
+                icon=viser.Icon.TARGET_ARROW,
+                color="teal",
+                hint="Run the chosen task once, in real time",
             )
             self.message = gui.add_html("")
         with gui.add_folder("Robot's perspective camera", order=1):
@@ -87,7 +91,28 @@ class ViewerPanels:
             self.graph = gui.add_html(layer_graph_html(None, None))
 
         self.learning_button.on_click(lambda _: self._press(("learning", self._learning_command)))
-        self.task_button.on_click(lambda _: self._press(("task", REACH_GOAL_TASK)))
+        self._tasks: dict[str, str] = {}
+        """Task titles shown in the dropdown, to the task names of the loaded scenario."""
+        self._scenario = ""
+        self.task_button.on_click(lambda _: self._run_chosen_task())
+
+    def _run_chosen_task(self) -> None:
+        task = self._tasks.get(self.task_choice.value)
+        if task is None:
+            self.show_message("no task to run: the scenario is not loaded yet", error=True)
+        else:
+            self._press(("task", task))
+
+    def show_tasks(self, scenario: str) -> None:
+        """Offer the tasks of `scenario` (when it changed)."""
+        if scenario == self._scenario:
+            return
+        self._scenario = scenario
+        self._tasks = {spec.title: name for name, spec in scenarios.load_scenario(scenario).tasks.items()}
+        titles = tuple(self._tasks) or ("(no tasks)",)
+        self.task_choice.options = titles
+        self.task_choice.value = titles[0]
+        self.task_choice.disabled = not self._tasks
 
     def _press(self, command: Command) -> None:
         try:

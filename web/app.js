@@ -4,7 +4,6 @@
 
 const POLL_MS = 1000;
 const TASK_POLL_MS = 500;
-const REACH_GOAL = "reach_goal_front";
 
 const $ = (id) => document.getElementById(id);
 let lab = null; // the latest GET /api/lab body
@@ -64,7 +63,7 @@ function showLab(state) {
   button.textContent = action.label;
   button.disabled = !action.command || phase === "running_task" || phase === "crashed";
   // Tasks run on a built hierarchy: the button waits for the end of the learning stage.
-  $("task-button").disabled = taskRunning || phase !== "ready";
+  $("task-button").disabled = taskRunning || phase !== "ready" || !$("task-select").value;
 
   if (state.viewer_url) {
     const frame = $("viewer");
@@ -101,6 +100,10 @@ async function loadLesson(name) {
     if (!scenario) return;
     $("lesson-heading").textContent = `${scenario.title} (${scenario.section})`;
     $("lesson-description").textContent = scenario.description;
+    const select = $("task-select");
+    select.replaceChildren();
+    for (const task of scenario.tasks || []) select.append(new Option(task.title, task.name));
+    select.disabled = !select.options.length;
     const list = $("lesson-tasks");
     list.replaceChildren();
     for (const task of scenario.tasks || []) {
@@ -128,9 +131,11 @@ function describeRun(run) {
   const episode = (run.episodes || [])[0];
   if (!episode) return "Task finished with no episode.";
   const seconds = (episode.steps / 30).toFixed(1); // one control step is 1/30 s
+  const select = $("task-select");
+  const title = escapeHtml([...select.options].find((o) => o.value === run.task)?.text || run.task);
   return episode.success
-    ? `<span class="ok">Reached the goal</span> in ${fmt(episode.steps)} control steps (${seconds} s of robot time).`
-    : `<span class="fail">Did not reach the goal</span> within ${fmt(episode.steps)} control steps.`;
+    ? `<span class="ok">Succeeded:</span> ${title} in ${fmt(episode.steps)} control steps (${seconds} s of robot time).`
+    : `<span class="fail">Not done:</span> ${title}, time limit of ${fmt(episode.steps)} control steps reached.`;
 }
 
 async function followTask(id) {
@@ -155,7 +160,8 @@ async function runTask() {
   showTask("Starting the task…");
   const seed = Math.floor(Math.random() * 1_000_000);
   try {
-    const run = await api("POST", "/api/tasks", { task: REACH_GOAL, episodes: 1, seed, realtime: true });
+    const task = $("task-select").value;
+    const run = await api("POST", "/api/tasks", { task, episodes: 1, seed, realtime: true });
     $("task-result").dataset.taskId = run.id;
     showTask(describeRun(run));
     followTask(run.id);

@@ -232,9 +232,14 @@ def test_activation_widgets_show_every_module(viewer: Viewer, probe: ViserProbe)
 def test_buttons_send_commands(viewer: Viewer, probe: ViserProbe) -> None:
     received: list[tuple[str, str]] = []
     viewer.on_command(received.append)
+    viewer.update({"scenario": "navigation", "phase": "idle", "learning": {}})
+    probe.wait_for(
+        lambda m: m["type"] == "GuiUpdateMessage" and "Reach the goal" in str(m.get("updates", {}).get("options")),
+        "the scenario's tasks in the dropdown",
+    )
     buttons = {m["props"]["label"]: m["uuid"] for m in probe.messages if m["type"] == "GuiButtonMessage"}
-    assert set(buttons) >= {"Start learning", "Reach the goal"}
-    probe.send({"type": "GuiUpdateMessage", "uuid": buttons["Reach the goal"], "updates": {"value": True}})
+    assert set(buttons) >= {"Start learning", "Run the task"}
+    probe.send({"type": "GuiUpdateMessage", "uuid": buttons["Run the task"], "updates": {"value": True}})
     probe.send({"type": "GuiUpdateMessage", "uuid": buttons["Start learning"], "updates": {"value": True}})
     deadline = time.monotonic() + 5.0
     while len(received) < 2 and time.monotonic() < deadline:

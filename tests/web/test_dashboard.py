@@ -49,12 +49,18 @@ def test_dashboard_shows_status_and_lesson(page: Any, lab_server: LabServer) -> 
     )
     assert scenario["description"][:40] in page.locator("#lesson-description").inner_text()
     assert page.locator("a[href='/docs']").count() == 1
-    # The page fills its status from its first poll of /api/lab; wait for that rather than read the placeholder.
-    page.wait_for_function(
-        "(n) => document.getElementById('steps-total').textContent.replace(/,/g, '') === String(n)",
-        arg=lab["learning"]["steps_total"],
-        timeout=10_000,
+    # The page fills its status from its polls of /api/lab; the worker's first snapshot may still be on its way,
+    # so compare the page with the API until they agree on a planned step count.
+    def shown_total() -> str:
+        return page.locator("#steps-total").inner_text().replace(",", "")
+
+    total = wait_for(
+        lambda: (n := lab_server.lab()["learning"]["steps_total"]) and shown_total() == str(n) and n,
+        15.0,
+        "the page to show the planned steps of GET /api/lab",
+        0.25,
     )
+    assert total > 0
 
 
 def test_viewer_iframe_shows_the_green_field(page: Any, lab_server: LabServer) -> None:
