@@ -74,8 +74,3 @@ class TransitionModel:
             inv = np.divide(1.0, row_sums, out=np.zeros_like(row_sums), where=row_sums > 0)
             self._matrix = sp.csr_matrix(sp.diags(inv) @ c)
         return self._matrix
-
-    def tried(self) -> np.ndarray:
-        """Bool (n_states, n_actions): which actions have been tried in which state."""
-        c = self.counts()
-        return (np.asarray(c.sum(axis=1)).ravel() > 0).reshape(self.n_states, self.n_actions)

@@ -158,7 +158,7 @@ def test_a_checkpoint_taken_during_the_learning_stage_keeps_the_counts(tmp_path)
     assert loaded.bottom.n_modules == 0 and loaded.bottom.values.shape == (81, 0)
     assert loaded.bottom.model.total == bottom.model.total > 100
     np.testing.assert_array_equal(loaded.bottom.model.visits, bottom.model.visits)
-    np.testing.assert_array_equal(loaded.bottom.model.tried(), bottom.model.tried())
+    assert (loaded.bottom.model.counts() != bottom.model.counts()).nnz == 0
 
 
 def edit_manifest(folder: Path, change) -> None:

@@ -71,6 +71,5 @@ def test_model_counts_probabilities_and_merge() -> None:
     other.record(0, 1, 2)
     m.merge(other)
     np.testing.assert_allclose(m.probabilities().toarray().reshape(3, 2, 3)[0, 1], [0, 0.5, 0.5])
-    assert m.tried().tolist() == [[False, True], [False, False], [False, False]]
     with pytest.raises(ValueError, match="shapes"):
         m.merge(TransitionModel(4, 2))
