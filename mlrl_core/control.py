@@ -160,8 +160,13 @@ class Controller:
     @property
     def chain(self) -> list[str]:
         """The active modules, top first (depth first where a parallel action activates several)."""
+        root = self.root
+        if root is None:
+            return []
+        if not root.children:  # the learning stage's lone explorer: every step of it
+            return [root.chooser.label]
         out: list[str] = []
-        stack = [self.root] if self.root is not None else []
+        stack = [root]
         while stack:
             f = stack.pop()
             out.append(f.chooser.label)

@@ -63,7 +63,11 @@ class Grid(StateSpace):
             strides.append(acc)
             acc *= b
         self._strides = tuple(reversed(strides))
-        self._spec = tuple(zip(self._vars, self.bins, self._strides, strict=True))
+        # What `index` reads per variable, looked up once: it runs on every control step.
+        self._spec = tuple(
+            (v.name, v.low, v.high - v.low, b, stride)
+            for v, b, stride in zip(self._vars, self.bins, self._strides, strict=True)
+        )
 
     @property
     def variables(self) -> tuple[Variable, ...]:
@@ -71,8 +75,8 @@ class Grid(StateSpace):
 
     def index(self, obs: Observation) -> int:
         s = 0
-        for var, b, stride in self._spec:
-            f = (obs[var.name] - var.low) / (var.high - var.low)
+        for name, low, span, b, stride in self._spec:
+            f = (obs[name] - low) / span
             if f != f:  # NaN: not observed
                 return self.cells if self.lost else LOST
             k = int(f * b)

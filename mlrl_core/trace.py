@@ -26,10 +26,13 @@ class Trace:
     """A bounded record of the most recent control steps."""
 
     def __init__(self, capacity: int = 20_000) -> None:
-        self._steps: deque[TraceStep] = deque(maxlen=capacity)
+        # Plain tuples, made into `TraceStep`s only when read: recording is on every control step.
+        self._steps: deque[tuple[int, tuple[int, ...], tuple[str, ...], tuple[tuple[str, int], ...]]] = deque(
+            maxlen=capacity
+        )
 
     def record(self, step: int, states: dict[str, int], chain: list[str], commands: dict[str, int]) -> None:
-        self._steps.append(TraceStep(step, tuple(states.values()), tuple(chain), tuple(commands.items())))
+        self._steps.append((step, tuple(states.values()), tuple(chain), tuple(commands.items())))
 
     def clear(self) -> None:
         self._steps.clear()
@@ -38,8 +41,8 @@ class Trace:
         return len(self._steps)
 
     def __iter__(self):  # type: ignore[no-untyped-def]
-        return iter(self._steps)
+        return (TraceStep(*s) for s in self._steps)
 
     def last(self, n: int) -> list[TraceStep]:
         """The most recent n steps, oldest first."""
-        return list(self._steps)[-n:]
+        return [TraceStep(*s) for s in list(self._steps)[-n:]]

@@ -92,7 +92,10 @@ class PerspectiveCamera:
         cx, cy = (float(c) for c in pts[:, :2].mean(axis=0))
         radius = float(np.hypot(pts[:, 0] - cx, pts[:, 1] - cy).max())
         # Image area of a small patch is f^2 * A * n.(c - p) / Z^3; fold f^2 (in image fractions) into the areas.
-        return PerspectiveTarget(np.ascontiguousarray(lhs.T), surfaces.areas * self.kx * self.ky, (cx, cy), radius)
+        sphere = pts.mean(axis=0)
+        sphere_radius = float(np.sqrt(((pts - sphere) ** 2).sum(axis=1)).max()) * (1 + 1e-9)
+        areas = surfaces.areas * self.kx * self.ky
+        return PerspectiveTarget(np.ascontiguousarray(lhs.T), areas, (cx, cy), radius, sphere, sphere_radius)
 
     def centroid(
         self,
@@ -148,13 +151,38 @@ class PerspectiveCamera:
         u, v = uv
         inside = np.abs(uv) <= self._uv_max
         keep = (cam[3] > 0.0) & (z > self.spec.near) & inside[0] & inside[1]
-        for occ in occluders:
+        for occ in self._may_hide(target, eye, rot, occluders) if occluders else ():
             keep &= ~occ.hides(cam[0:3])
         w = target.areas * cam[3] * (inv * inv * inv) * keep
         total = float(w.sum())
         if total < self._min_area:
             return None
         return (0.5 + self.kx * float(w @ u) / total, 0.5 + self.ky * float(w @ v) / total)
+
+    @staticmethod
+    def _may_hide(
+        target: PerspectiveTarget, eye: np.ndarray, rot: np.ndarray, occluders: Sequence[Occluder]
+    ) -> list[Occluder]:
+        """The occluders that could hide some point of `target`: a ray to one of its points must pass through an
+        occluder's bounding sphere, so a sphere seen wholly beside the target's own bounding sphere hides nothing
+        (most steps: the ball at the robot's feet, a goal far ahead) and its test over every point is skipped."""
+        tx, ty, tz = (rot @ (target.sphere - eye)).tolist()
+        dt = math.sqrt(tx * tx + ty * ty + tz * tz)
+        if dt <= target.sphere_radius:
+            return list(occluders)
+        beta = math.asin(target.sphere_radius / dt)
+        out = []
+        for occ in occluders:
+            cx, cy, cz = occ.centre
+            dc = math.sqrt(cx * cx + cy * cy + cz * cz)
+            if dc <= occ.radius:
+                out.append(occ)
+                continue
+            cos_apart = (cx * tx + cy * ty + cz * tz) / (dc * dt)
+            apart = math.acos(min(1.0, max(-1.0, cos_apart)))
+            if apart <= math.asin(occ.radius / dc) + beta + 1e-6:
+                out.append(occ)
+        return out
 
     def frame_in(
         self,
@@ -189,6 +217,10 @@ class PerspectiveCamera:
 class Occluder:
     """Something opaque that can stand between the camera and an object: it hides the points behind it."""
 
+    centre: tuple[float, float, float]
+    """Centre of a sphere that holds it, in the camera frame."""
+    radius: float
+
     def hides(self, pts: np.ndarray) -> np.ndarray:
         """Bool (N,): which camera-frame points, given as rows of coordinates (3, N), are hidden from the camera's
         optical centre."""
@@ -200,6 +232,8 @@ class SphereOccluder(Occluder):
 
     def __init__(self, centre: np.ndarray, radius: float) -> None:
         self.c = centre
+        self.centre = tuple(centre.tolist())
+        self.radius = radius
         self.r2 = radius * radius
         self.cc = float(centre @ centre)
 
@@ -217,6 +251,8 @@ class BoxOccluder(Occluder):
         self.c = axes @ centre  # centre along each box axis
         self.axes = axes
         self.half = half
+        self.centre = tuple(centre.tolist())
+        self.radius = float(np.sqrt(half @ half))
 
     def hides(self, pts: np.ndarray) -> np.ndarray:
         d = self.axes @ pts  # (3, N): the ray direction's component on each axis, the ray being t * p, t in [0, 1]
@@ -238,6 +274,9 @@ class PerspectiveTarget:
     centre: tuple[float, float]
     radius: float
     """A circle on the ground (x, y) that holds every point, for the quick out-of-view test."""
+    sphere: np.ndarray
+    """(3,) centre of a sphere that holds every point, for the quick test of which occluders matter."""
+    sphere_radius: float
 
 
 class OmniCamera:
@@ -269,12 +308,15 @@ class OmniCamera:
         ch, sh = math.cos(heading), math.sin(heading)
         rhs = np.array(((ch, -sh), (sh, ch), (-(x * ch + y * sh), x * sh - y * ch)))
         local = target.lhs @ rhs  # columns: forward, left
-        rho = np.sqrt(np.einsum("ij,ij->i", local, local))
+        fwd, left = local[:, 0], local[:, 1]
+        rho = np.sqrt(fwd * fwd + left * left)  # as einsum("ij,ij->i") sums them, to the bit, at a third of its cost
         per_metre = 0.5 / (rho + self.spec.half_radius_distance)  # r / rho per point
         max_range = self.spec.max_range
         weighted: np.ndarray | None = None
         out: list[tuple[float, float] | None] = []
-        for (a, b), (cx, cy), reach, total in zip(target.spans, target.centres, target.reaches, target.totals):
+        for (a, b), (cx, cy), reach, total in zip(
+            target.spans, target.centres, target.reaches, target.totals, strict=True
+        ):
             if math.hypot(x - cx, y - cy) + reach < max_range - 1e-6:
                 # Every point is in range (always so from the field, whose diagonal is shorter than the range):
                 # the mask would keep every area as it is, and its sum is the one taken once in `prepare`.
@@ -288,9 +330,9 @@ class OmniCamera:
                     out.append(None)
                     continue
                 wk = w * per_metre[a:b]
-            fwd, left = (wk @ local[a:b]).tolist()
+            f, le = (wk @ local[a:b]).tolist()
             # Forward is up (y falls) and the robot's left is left in the image (x falls).
-            out.append((0.5 - left / total, 0.5 - fwd / total))
+            out.append((0.5 - le / total, 0.5 - f / total))
         return out
 
 

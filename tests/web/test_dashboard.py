@@ -49,6 +49,7 @@ def test_dashboard_shows_status_and_lesson(page: Any, lab_server: LabServer) -> 
     )
     assert scenario["description"][:40] in page.locator("#lesson-description").inner_text()
     assert page.locator("a[href='/docs']").count() == 1
+
     # The page fills its status from its polls of /api/lab; the worker's first snapshot may still be on its way,
     # so compare the page with the API until they agree on a planned step count.
     def shown_total() -> str:
