@@ -18,6 +18,7 @@ from .activation import Activation
 from .control import Commands, Controller, Explorer, Timeouts
 from .hierarchy import Hierarchy
 from .layer import Layer
+from .learners import LEARNERS, make_learner
 from .spaces import StateSpace
 from .variables import Observation
 
@@ -46,6 +47,8 @@ class ConstructionConfig:
     """Each level above 2 may hold its activation this many times longer."""
     max_levels: int = 6
     """Stop stacking here even if the top layer still holds several modules."""
+    learner: str = "model_based"
+    """How every layer's modules learn: "model_based" (value iteration on the counts) or "q_learning" (the paper's)."""
 
     def __post_init__(self) -> None:
         if not self.steps or min(self.steps) < 1:
@@ -54,6 +57,8 @@ class ConstructionConfig:
             raise ValueError(f"theta_cover must lie in (0, 1], got {self.theta_cover}")
         if not 1 <= self.min_hold <= self.hold_timeout:
             raise ValueError(f"min_hold must lie in [1, hold_timeout={self.hold_timeout}], got {self.min_hold}")
+        if self.learner not in LEARNERS:
+            raise ValueError(f"learner must be one of {sorted(LEARNERS)}, got {self.learner!r}")
         if self.max_levels < 2:
             raise ValueError(f"max_levels must be at least 2, got {self.max_levels}")
 
@@ -111,7 +116,9 @@ class AutoConstruction:
     growth_log: list[str] = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        bottom = Layer("L1", 1, self.bottom_space, self.actions, gamma=self.config.gamma)
+        bottom = Layer(
+            "L1", 1, self.bottom_space, self.actions, gamma=self.config.gamma, learner=make_learner(self.config.learner)
+        )
         self.hierarchy = Hierarchy(bottom)
         self.controller = Controller(self.hierarchy, self.config.timeouts(), self.rng)
         self.level = 1
@@ -165,7 +172,7 @@ class AutoConstruction:
         if self.done:
             self.controller.interrupt()
             return
-        self.hierarchy.stack(self.config.gamma)
+        self.hierarchy.stack(self.config.gamma, self.config.learner)
         self.level += 1
         self._level_steps = 0
         if self.level > len(self.config.steps):

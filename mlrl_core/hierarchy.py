@@ -14,6 +14,7 @@ import numpy as np
 from .actions import Modules, Parallel, Primitive
 from .activation import Activation
 from .layer import Layer
+from .learners import make_learner
 from .spaces import LOST
 from .variables import Observation
 
@@ -67,7 +68,7 @@ class Hierarchy:
         """The last layer added: in a finished hierarchy, the one that stands for the task."""
         return self.layers[-1]
 
-    def stack(self, gamma: float) -> Layer:
+    def stack(self, gamma: float, learner: str = "model_based") -> Layer:
         """S3: add a layer on the winner of the current top layer, acting by activating its modules."""
         lower = self.top
         layer = Layer(
@@ -76,6 +77,7 @@ class Hierarchy:
             Activation([lower], "winner"),
             Modules(tuple(lower.modules)),
             gamma=gamma,
+            learner=make_learner(learner),
         )
         return self.add(layer)
 

@@ -209,7 +209,11 @@ def auto_construction(recipe: HierarchyRecipe, variables: Variables, rng: np.ran
         (spec.id == "L1", "id", "must be 'L1', the id the construction gives its bottom layer"),
         (not spec.modules, "modules", "must be empty: the construction assigns the modules"),
         (isinstance(spec.actions, PrimitiveSpec), "actions", "must be motor commands (kind primitive)"),
-        (spec.learner == "model_based", "learner", "must be model_based, the construction's learner"),
+        (
+            spec.learner == recipe.auto.learner,
+            "learner",
+            f"{spec.learner} differs from auto.learner {recipe.auto.learner}",
+        ),
         (spec.gamma == recipe.auto.gamma, "gamma", f"{spec.gamma} differs from auto.gamma {recipe.auto.gamma}"),
     ]
     for ok, name, problem in checks:

@@ -31,6 +31,7 @@ def construction_config(scenario: Scenario, learning_scale: float = 1.0) -> Cons
         min_hold=h.min_hold,
         macro_timeout=h.macro_timeout,
         max_levels=h.max_levels,
+        learner=h.learner,
     )
 
 
@@ -47,7 +48,6 @@ def hierarchy_recipe(scenario: Scenario, learning_scale: float = 1.0) -> Hierarc
     """The scenario's hierarchy as a recipe: the bottom layer on the wheels, grown by the automatic construction."""
     wheels = wheel_actions()
     config = construction_config(scenario, learning_scale)
-    bottom = LayerSpec(
-        "L1", 1, bottom_spec(scenario), PrimitiveSpec(wheels.actuator, wheels.labels, wheels.rest), gamma=config.gamma
-    )
+    actions = PrimitiveSpec(wheels.actuator, wheels.labels, wheels.rest)
+    bottom = LayerSpec("L1", 1, bottom_spec(scenario), actions, learner=config.learner, gamma=config.gamma)
     return HierarchyRecipe((bottom,), auto=config)

@@ -68,6 +68,8 @@ class HierarchySpec(_Strict):
     macro_timeout: int = Field(90, ge=1)
     """Control steps a higher layer's choice of lower module is held at most."""
     max_levels: int = Field(6, ge=1)
+    learner: Literal["model_based", "q_learning"] = "model_based"
+    """How the modules learn: value iteration on the layer's counts, or the paper's Q-learning."""
 
 
 class SpaceSpec(_Strict):

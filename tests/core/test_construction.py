@@ -130,3 +130,26 @@ def test_assignment_gives_no_module_to_the_not_seen_state() -> None:
     log = assign_modules(layer, 0.8, min_visits=5)
     assert all("not seen" not in line for line in log)
     assert sorted(next(iter(m.goal)) for m in layer.modules) == [0, 1]
+
+
+def test_the_papers_q_learning_builds_a_hierarchy_that_reaches_its_targets() -> None:
+    world = RoomsWorld(7, seed=1)
+    config = ConstructionConfig(steps=(8000, 8000), hold_timeout=3, macro_timeout=20, learner="q_learning")
+    builder = build(0, world, config)
+    layers = builder.hierarchy.layers
+    assert [la.learner.kind for la in layers] == ["q_learning"] * len(layers)
+    assert len(layers) >= 2 and layers[-1].n_modules == 1
+    reached = 0
+    for target in world.free[::5]:
+        runner = TaskRunner(builder.hierarchy, world.observe(target), config.timeouts(), np.random.default_rng(1))
+        for start in world.free[::7]:
+            runner.reset()
+            obs = world.reset(start)
+            for _ in range(2 * world.distance(start, target) + 20):
+                if world.pos == target:
+                    break
+                obs = world.step(runner.act(obs))
+            reached += world.pos == target
+    assert reached == len(world.free[::5]) * len(world.free[::7])
+    with pytest.raises(ValueError, match="learner must be one of"):
+        ConstructionConfig(learner="sarsa")
