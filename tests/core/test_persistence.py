@@ -367,6 +367,11 @@ def test_a_save_interrupted_between_its_renames_is_reported(folder) -> None:
         ("values", lambda a: a.__setitem__("values", a["values"] * 5.0), "goal state activations must lie in [0, 1]"),
         ("values", lambda a: a.__setitem__("values", np.where(a["goal_mask"], 0.5, a["values"])), "must be 1 on"),
         ("q", lambda a: a.__setitem__("q", a["q"] - 2.0), "action values must lie in [0, 1]"),
+        (
+            "winner",
+            lambda a: a.__setitem__("winner", (a["winner"] + 1) % (a["values"].shape[1] + 1)),
+            "is not the module with the highest g",
+        ),
     ],
 )
 def test_learned_values_out_of_range_are_refused(tmp_path, key, mutate, message) -> None:  # type: ignore[no-untyped-def]
