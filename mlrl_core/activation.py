@@ -3,7 +3,8 @@
 The chapter names the approaches; the concrete maps are ours (DESIGN 3.4):
 - `winner`: which module of one lower layer has the highest g. S3's stacking: "the upper module recognises the
   state which corresponds to the lower module as the goal state".
-- `pattern`: every g of a few lower modules quantised into `levels` steps, or thresholded to binary (S5).
+- `pattern`: every g of a few lower modules quantised to a level, the number of `cuts` at or below g: `levels`
+  equal steps, a binary threshold (S5), or any increasing cuts, e.g. (theta, 1.0) for far/near/goal (S6).
 - `multiplicative`: the product of the winners of independent layers, e.g. ball-perspective x goal-perspective.
 - `complementary`: layers that see one object through different sensors; the winner is taken over the modules of
   whichever layers observe it now, so the state survives when one sensor loses the object (S4).
@@ -27,6 +28,20 @@ MODES: tuple[Mode, ...] = ("winner", "pattern", "multiplicative", "complementary
 MAX_PATTERN_STATES = 1 << 20
 
 
+def equal_cuts(levels: int) -> np.ndarray:
+    """The cuts of `levels` equal steps: for each k, the least float g with g * levels >= k in float arithmetic,
+    so that the number of cuts <= g is exactly min(levels - 1, int(g * levels))."""
+    out = np.empty(levels - 1)
+    for k in range(1, levels):
+        c = k / levels
+        while c * levels >= k:
+            c = float(np.nextafter(c, -np.inf))
+        while c * levels < k:
+            c = float(np.nextafter(c, np.inf))
+        out[k - 1] = c
+    return out
+
+
 class Activation:
     """The state space of a higher layer over the goal state activations of `sources`' modules."""
 
@@ -37,9 +52,14 @@ class Activation:
         *,
         levels: int = 2,
         threshold: float | None = None,
+        cuts: Sequence[float] | None = None,
         name: str = "",
     ) -> None:
-        """`levels` and `threshold` shape a pattern: g in `levels` equal steps, or 1 where g >= `threshold`."""
+        """`levels`, `threshold` or `cuts` shape a pattern: a module's level is the number of cuts <= its g.
+
+        `levels` equal steps are the cuts k/levels (k = 1 .. levels-1), `threshold` t the single cut (t,), and
+        `cuts` gives them directly, increasing and in (0, 1]: (theta, 1.0) reads far / near / goal.
+        """
         if mode not in MODES:
             raise ValueError(f"Activation mode must be one of {MODES}, got {mode!r}")
         if not sources:
@@ -52,10 +72,31 @@ class Activation:
             if mode != "pattern" or not 0.0 < threshold <= 1.0:
                 raise ValueError(f"threshold makes a binary pattern and must lie in (0, 1], got {threshold} ({mode})")
             levels = 2
+        if cuts is not None:
+            cuts = tuple(float(c) for c in cuts)
+            if mode != "pattern" or threshold is not None:
+                raise ValueError(f"cuts shape a pattern and replace threshold ({mode}, threshold {threshold})")
+            if (
+                not cuts
+                or any(not 0.0 < c <= 1.0 for c in cuts)
+                or any(a >= b for a, b in zip(cuts, cuts[1:], strict=False))
+            ):
+                raise ValueError(f"cuts must be increasing values in (0, 1], got {cuts}")
+            if levels not in (2, len(cuts) + 1):
+                raise ValueError(f"{len(cuts)} cuts make {len(cuts) + 1} levels, got levels={levels}")
+            levels = len(cuts) + 1
         self.sources = tuple(sources)
         self.mode = mode
         self.levels = levels
         self.threshold = threshold
+        self.cuts: tuple[float, ...] | None = cuts
+        """The cuts as given; None where `levels` or `threshold` made them."""
+        if cuts is not None:
+            self._cuts = np.array(cuts)
+        elif threshold is not None:
+            self._cuts = np.array([threshold])
+        else:
+            self._cuts = equal_cuts(max(levels, 2))
         counts = [src.n_modules for src in self.sources]
         if mode == "winner":
             self.n = counts[0] + 1
@@ -112,13 +153,13 @@ class Activation:
         for src in self.sources:
             s = states[src.id]
             row = src.values[s] if src.observes(s) else np.zeros(src.n_modules)
-            if self.threshold is not None:
-                for g in row:
-                    out = out * 2 + (1 if g >= self.threshold else 0)
-            else:
-                for g in row:
-                    out = out * self.levels + min(self.levels - 1, int(g * self.levels))
+            for level in self.level_of(row):
+                out = out * self.levels + int(level)
         return out
+
+    def level_of(self, g: np.ndarray) -> np.ndarray:
+        """The pattern level of each goal state activation: the number of cuts <= g."""
+        return np.searchsorted(self._cuts, g, side="right")
 
     def describe(self, state: int) -> str:
         if state == LOST:

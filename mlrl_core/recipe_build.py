@@ -80,7 +80,14 @@ def build(recipe: HierarchyRecipe, variables: Variables) -> Hierarchy:
             if isinstance(spec.space, ActivationSpec):
                 a = spec.space
                 sources = [built[s] for s in a.sources]
-                space = Activation(sources, a.mode, levels=a.levels, threshold=a.threshold, name=a.name)  # type: ignore[arg-type]
+                space = Activation(
+                    sources,
+                    a.mode,  # type: ignore[arg-type]
+                    levels=a.levels,
+                    threshold=a.threshold,
+                    cuts=a.cuts,
+                    name=a.name,
+                )
             else:
                 space = build_space(spec.space, by_name, f"{where}.space")
             layer = Layer(
@@ -153,7 +160,7 @@ def _name_of(module: LearningModule, where: str) -> str:
 def _space_spec(space: StateSpace | Activation, where: str) -> SpaceSpec:
     if isinstance(space, Activation):
         src = tuple(s.id for s in space.sources)
-        return ActivationSpec(src, space.mode, space.levels, getattr(space, "threshold", None), space.name)
+        return ActivationSpec(src, space.mode, space.levels, space.threshold, space.cuts, space.name)
     if isinstance(space, Grid):
         return GridSpec(tuple(v.name for v in space.variables), space.bins, space.lost, space.name)
     if isinstance(space, Union | Product):

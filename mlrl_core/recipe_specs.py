@@ -159,6 +159,9 @@ class ActivationSpec:
     """pattern: each activation quantised into this many equal steps."""
     threshold: float | None = None
     """pattern: instead of equal steps, 1 where g >= threshold and 0 elsewhere (a binary pattern)."""
+    cuts: tuple[float, ...] | None = None
+    """pattern: instead of equal steps, a module's level is the number of these cuts <= g (increasing, in (0, 1]);
+    (theta, 1.0) reads far / near / goal (S6). `levels` becomes len(cuts) + 1."""
     name: str = ""
     """The space's name in the UI; empty means "<mode> of <sources joined by +>"."""
 
@@ -185,7 +188,31 @@ class ActivationSpec:
                 )
             if self.levels != 2:
                 raise RecipeError("levels", f"a thresholded pattern is binary, so levels must be 2, got {self.levels}")
+        if self.cuts is not None:
+            self._check_cuts()
         _set(self, "name", self.name or f"{self.mode} of {'+'.join(sources)}")
+
+    def _check_cuts(self) -> None:
+        given = self.cuts
+        if isinstance(given, str | bytes) or not isinstance(given, Sequence):
+            raise RecipeError("cuts", f"must be a list of numbers, got {given!r}")
+        if any(isinstance(c, bool) or not isinstance(c, int | float) for c in given):
+            raise RecipeError("cuts", f"must be a list of numbers, got {list(given)!r}")
+        cuts = tuple(float(c) for c in given)
+        if self.mode != "pattern" or self.threshold is not None:
+            raise RecipeError(
+                "cuts", f"shape a pattern: mode must be pattern and threshold unset, got mode {self.mode}"
+            )
+        if (
+            not cuts
+            or any(not 0.0 < c <= 1.0 for c in cuts)
+            or any(a >= b for a, b in zip(cuts, cuts[1:], strict=False))
+        ):
+            raise RecipeError("cuts", f"must be increasing numbers in (0, 1], got {list(cuts)}")
+        if self.levels not in (2, len(cuts) + 1):
+            raise RecipeError("levels", f"{len(cuts)} cuts make {len(cuts) + 1} levels, got {self.levels}")
+        _set(self, "cuts", cuts)
+        _set(self, "levels", len(cuts) + 1)
 
 
 SpaceSpec = BottomSpec | ActivationSpec

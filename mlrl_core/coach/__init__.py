@@ -8,11 +8,16 @@ module per task on the pattern of the goal state activations of the modules the 
     coach = Coach(variables, actions, CoachConfig(), np.random.default_rng(seed))
     report = coach.instruct("chase", demonstrations)   # [(observation, action), ...] per demonstration
     print("\\n".join(report.lines()))
+    runner = TaskRunner(coach.hierarchy, target, Timeouts(bottom=0, macro=0), rng, top=coach.tasks["chase"].top)
+
+`coach.hierarchy` is an ordinary `Hierarchy`: every subtask layer at level 1, every task layer at level 2, so
+`recipe_of` describes it and `persistence.save` stores it. Timeouts of 0 re-decide every step, as the modules were
+judged along the instructions; held macro actions stall where a subtask layer cannot place the observation.
 
 - `instructions.py`: checking demonstrations; macro transitions from them;
 - `availability.py`: steps 1-2, available modules and unknown segments;
 - `subspaces.py`: step 3, the compactness score of every two-variable subspace;
-- `modules.py`: the subtask module, the task pattern space and the task module;
+- `modules.py`: the subtask module, the task pattern activation and the task module;
 - `decomposition.py`: the loop, steps 4-6, and the report of every decision.
 """
 
@@ -27,7 +32,7 @@ from .decomposition import (
     TaskReport,
 )
 from .instructions import CoachInstruction, Demonstration, macro_transitions, read_instructions
-from .modules import LEVELS, SubtaskModule, TaskModule, TaskPattern
+from .modules import LEVELS, SubtaskModule, TaskModule, describe_pattern, task_activation
 from .subspaces import SubspaceScore, cells_of, score_subspaces
 
 __all__ = [
@@ -45,13 +50,14 @@ __all__ = [
     "SubtaskModule",
     "TaskModule",
     "TaskModuleRecord",
-    "TaskPattern",
     "TaskReport",
     "available",
     "cells_of",
+    "describe_pattern",
     "judge",
     "macro_transitions",
     "read_instructions",
     "score_subspaces",
+    "task_activation",
     "unknown_segments",
 ]

@@ -25,12 +25,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..actions import Modules, Primitive
+from ..hierarchy import Hierarchy
 from ..layer import Layer
 from ..spaces import Grid
-from ..variables import Variable
+from ..variables import Observation, Variable
 from .availability import Judgement, Segment, judge, unknown_segments
 from .instructions import CoachInstruction, Demonstration, read_instructions
-from .modules import SubtaskModule, TaskModule, TaskPattern, learn_layer
+from .modules import SubtaskModule, TaskModule, describe_pattern, learn_layer, task_activation
 from .subspaces import SubspaceScore, cells_of, score_subspaces
 
 SelfPractice = Callable[[SubtaskModule, np.random.Generator], Sequence[Demonstration]]
@@ -187,6 +188,8 @@ class Coach:
     practice: SelfPractice | None = None
     tasks: dict[str, TaskModule] = field(default_factory=dict)
     reports: list[TaskReport] = field(default_factory=list)
+    hierarchy: Hierarchy = field(init=False)
+    """Every subtask layer (level 1, given ones first) and every task layer (level 2), in order of creation."""
 
     def __post_init__(self) -> None:
         self.variables = tuple(self.variables)
@@ -209,6 +212,10 @@ class Coach:
             ids.add(m.id)
         self.modules = list(self.modules)
         self.instructions: list[CoachInstruction] = []
+        self.hierarchy = Hierarchy([])
+        for m in self.modules:
+            if all(la is not m.layer for la in self.hierarchy.layers):
+                self.hierarchy.add(m.layer)
 
     def instruct(self, task: str, demonstrations: Sequence[Demonstration]) -> TaskReport:
         """Decompose one task from the coach's demonstrations; returns the report of every decision."""
@@ -302,7 +309,7 @@ class Coach:
         cfg = self.config
         by_name = {v.name: v for v in self.variables}
         grid = Grid([by_name[n] for n in best.variables], cfg.bins, name=" x ".join(best.variables))
-        taken = {m.layer.id for m in self.modules}
+        taken = {la.id for la in self.hierarchy.layers}
         k = len(self.modules) + 1
         while f"C{k}" in taken:
             k += 1
@@ -315,6 +322,7 @@ class Coach:
             episodes = read_instructions(task, self.practice(module, self.rng), self.variables, self.actions)
             n_practice = module.learn(episodes, cfg.hold_timeout)
         self.modules.append(module)
+        self.hierarchy.add(layer)
         return module, n_demo, n_practice
 
     def _covered(
@@ -401,9 +409,17 @@ class Coach:
                 f"task {task!r} uses the single module {ids[0]}, which stands for it: no upper module",
             )  # fmt: skip
         cfg = self.config
-        space = TaskPattern(uses, cfg.theta_avail, name=f"pattern for {task}")
-        layer = Layer(f"T{len(self.reports) + 1}", 2, space, Modules(tuple(m.module for m in uses)), gamma=cfg.gamma)
+        space = task_activation(uses, cfg.theta_avail, name=f"pattern for {task}")
+        layer_id = f"T{len(self.reports) + 1}"
+        while layer_id in {la.id for la in self.hierarchy.layers}:
+            layer_id += "_"
+        layer = Layer(layer_id, 2, space, Modules(tuple(m.module for m in uses)), gamma=cfg.gamma)
+        self.hierarchy.add(layer)
         column = {a: i for i, a in enumerate(order)}
+
+        def states(observations: Sequence[Observation]) -> np.ndarray:
+            """The task layer's pattern state of each observation, read through the hierarchy."""
+            return np.array([self.hierarchy.states(o)[layer.id] for o in observations], dtype=np.int64)
 
         def local(instr: CoachInstruction) -> np.ndarray:
             """The upper action per step: the module in use; a step with none (its g still below theta) takes the
@@ -416,12 +432,13 @@ class Coach:
 
         n = 0
         for instr in instrs:
-            n += learn_layer(layer, [_relabel(instr, local(instr))], space.states, cfg.hold_timeout)
-        ends = sorted({int(space.states([i.observations[-1]])[0]) for i in instrs})
+            n += learn_layer(layer, [_relabel(instr, local(instr))], states, cfg.hold_timeout)
+        ends = sorted({int(states([i.observations[-1]])[0]) for i in instrs})
         module = layer.add_module(frozenset(ends))
         layer.plan()
+        self.hierarchy.touch()
         self.tasks[task] = TaskModule(task, uses, layer, module)
-        goal = tuple(space.describe(s) for s in ends)
+        goal = tuple(describe_pattern(space, s) for s in ends)
         usual = max(dict.fromkeys(sequences), key=lambda s: (sequences.count(s), -len(s)))
         return TaskModuleRecord(
             task,

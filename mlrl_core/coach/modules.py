@@ -3,7 +3,7 @@
 A subtask module is a learning module on its own layer, whose state space is a grid over two observation
 variables (the subspace the coach's instructions selected) and whose goal is the area where the subtask's
 subgoal candidates gathered. A task module sits one level up: its state is the pattern of the goal state
-activations of the subtask modules the task uses, and it activates one of them at a time.
+activations of the subtask modules the task uses (an `Activation`), and it activates one of them at a time.
 """
 
 from __future__ import annotations
@@ -14,10 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions import Primitive
+from ..activation import Activation
 from ..layer import Layer
 from ..module import LearningModule
-from ..spaces import LOST, Grid, StateSpace
-from ..variables import Observation, Variable
+from ..spaces import LOST, Grid
+from ..variables import Observation
 from .instructions import CoachInstruction, macro_transitions
 
 
@@ -94,52 +95,24 @@ def learn_layer(
 
 
 LEVELS = ("far", "near", "goal")
-"""Quantised goal state activation in a task module's pattern: g < theta, theta <= g < 1, in the goal."""
+"""Quantised goal state activation in a task layer's pattern: g < theta, theta <= g < 1, in the goal (g = 1). The
+task layer's state space is `Activation(subtask layers, "pattern", cuts=(theta, 1.0))` (DESIGN 3.4)."""
 
 
-class TaskPattern(StateSpace):
-    """The pattern of the goal state activations of a task's subtask modules, each quantised to LEVELS (DESIGN 3.4).
+def task_activation(uses: Sequence[SubtaskModule], theta: float, *, name: str = "") -> Activation:
+    """The pattern of the goal state activations of the layers of `uses`, each quantised to LEVELS; 3^k states,
+    the first module most significant."""
+    if not uses:
+        raise ValueError("a task pattern needs at least one subtask module")
+    layers = list({id(m.layer): m.layer for m in uses}.values())
+    return Activation(layers, "pattern", cuts=(theta, 1.0), name=name)
 
-    State = sum over modules of level_i * 3^(k-1-i), first module most significant; 3^k states.
-    """
 
-    def __init__(self, modules: Sequence[SubtaskModule], theta: float, *, name: str = "") -> None:
-        if not modules:
-            raise ValueError("a task pattern needs at least one subtask module")
-        self.modules = tuple(modules)
-        self.theta = theta
-        self.n = len(LEVELS) ** len(self.modules)
-        self.name = name or "pattern of " + ", ".join(m.id for m in self.modules)
-        seen: dict[str, Variable] = {}
-        for m in self.modules:
-            for v in m.grid.variables:
-                seen.setdefault(v.name, v)
-        self._variables = tuple(seen.values())
-
-    @property
-    def variables(self) -> tuple[Variable, ...]:
-        return self._variables
-
-    def levels(self, observations: Sequence[Observation]) -> np.ndarray:
-        """Level of every module per observation, shape (T, k)."""
-        out = np.zeros((len(observations), len(self.modules)), dtype=np.int64)
-        for i, m in enumerate(self.modules):
-            g, goal = m.activations(m.states(observations))
-            out[:, i] = np.where(goal, 2, np.where(g >= self.theta, 1, 0))
-        return out
-
-    def states(self, observations: Sequence[Observation]) -> np.ndarray:
-        """The pattern state of each observation."""
-        weights = len(LEVELS) ** np.arange(len(self.modules) - 1, -1, -1)
-        return self.levels(observations) @ weights
-
-    def index(self, obs: Observation) -> int:
-        return int(self.states([obs])[0])
-
-    def describe(self, state: int) -> str:
-        k = len(self.modules)
-        digits = [(state // len(LEVELS) ** (k - 1 - i)) % len(LEVELS) for i in range(k)]
-        return ", ".join(f"{m.id} {LEVELS[d]}" for m, d in zip(self.modules, digits, strict=True))
+def describe_pattern(space: Activation, state: int) -> str:
+    """A task pattern state in words, e.g. "C1.m0 near, C2.m0 goal"."""
+    k = len(space.modules)
+    digits = [(state // space.levels ** (k - 1 - i)) % space.levels for i in range(k)]
+    return ", ".join(f"{m} {LEVELS[d]}" for m, d in zip(space.modules, digits, strict=True))
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,7 +120,8 @@ class TaskModule:
     """What stands for one instructed task: an upper module over the pattern of its subtask modules.
 
     A task that uses a single subtask module needs no upper module (S6: task 1 gives one module); then `layer`
-    and `module` are None and that subtask module stands for the task.
+    and `module` are None and that subtask module stands for the task. Run it with
+    `TaskRunner(coach.hierarchy, target, timeouts, rng, top=task.top)`.
     """
 
     task: str
@@ -159,13 +133,7 @@ class TaskModule:
     def id(self) -> str:
         return self.module.id if self.module is not None else self.uses[0].id
 
-    def choose(self, obs: Observation) -> SubtaskModule | None:
-        """The subtask module the task module activates in `obs` (behaviour activation); None where it knows none."""
-        if self.layer is None or self.module is None:
-            return self.uses[0]
-        s = self.layer.state_of(obs)
-        row = self.layer.q[s, :, self.module.index]
-        allowed = ~np.array([m.module.reached(int(m.grid.index(obs))) for m in self.uses])
-        row = np.where(allowed, row, -1.0)
-        a = int(row.argmax())
-        return self.uses[a] if row[a] > 0.0 else None
+    @property
+    def top(self) -> str:
+        """Id of the layer that stands for the task in the coach's hierarchy (`TaskRunner`'s `top`)."""
+        return self.layer.id if self.layer is not None else self.uses[0].layer.id

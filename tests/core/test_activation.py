@@ -77,6 +77,30 @@ def test_pattern_quantises_every_activation() -> None:
         Activation([corridor_layer("Z", "z", list(range(5)), n=5)] * 5, "pattern", levels=4)
 
 
+def test_a_pattern_level_is_the_number_of_cuts_at_or_below_g() -> None:
+    a = corridor_layer("A", "a", [0, 4])  # g of A.m0: 1, .9, .81, .73, .66; of A.m1 the reverse
+    s6 = Activation([a], "pattern", cuts=(0.75, 1.0))
+    assert s6.n == 9 and s6.levels == 3 and s6.cuts == (0.75, 1.0)
+    assert [int(s6.level_of(np.array([g]))[0]) for g in (0.0, 0.74, 0.75, 0.99, 1.0)] == [0, 0, 1, 1, 2]
+    assert [s6.index({"A": s}) for s in range(5)] == [2 * 3 + 0, 1 * 3 + 0, 1 * 3 + 1, 0 * 3 + 1, 0 * 3 + 2]
+    assert s6.index({"A": 5}) == 0  # not seen: every g counts as 0
+    # threshold t is the single cut (t,); equal levels are cuts k/levels: both keep their old readings
+    binary, cut = Activation([a], "pattern", threshold=0.8), Activation([a], "pattern", cuts=(0.8,))
+    assert [binary.index({"A": s}) for s in range(6)] == [cut.index({"A": s}) for s in range(6)]
+    assert binary.cuts is None and binary.describe(3) == cut.describe(3) == "pattern A.m0=1 A.m1=1"
+    g = np.concatenate([np.linspace(0, 1, 1001), np.nextafter(np.arange(1, 10) / 10, 0), np.arange(1, 10) / 10])
+    for levels in (2, 3, 6, 10):
+        space = Activation([a], "pattern", levels=levels)
+        assert space.level_of(g).tolist() == np.minimum(levels - 1, (g * levels).astype(int)).tolist()
+    for bad in [(), (0.5, 0.5), (0.0,), (0.5, 1.1)]:
+        with pytest.raises(ValueError, match="cuts must be increasing"):
+            Activation([a], "pattern", cuts=bad)
+    with pytest.raises(ValueError, match="cuts shape a pattern"):
+        Activation([a], "winner", cuts=(0.5,))
+    with pytest.raises(ValueError, match="2 cuts make 3 levels"):
+        Activation([a], "pattern", cuts=(0.5, 1.0), levels=4)
+
+
 def test_bad_activation_definitions_are_named() -> None:
     a = corridor_layer("A", "a", [0])
     with pytest.raises(ValueError, match="mode"):

@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from mlrl_core import Grid, Layer, Primitive, Variable
+from mlrl_core import Grid, Hierarchy, Layer, Primitive, Variable
+from mlrl_core.activation import Activation
 from mlrl_core.coach import (
     Coach,
     CoachConfig,
@@ -18,6 +19,10 @@ from mlrl_core.coach import (
     unknown_segments,
 )
 from mlrl_core.coach.availability import Judgement
+from mlrl_core.control import Timeouts
+from mlrl_core.persistence import load, save
+from mlrl_core.recipe_build import build, recipe_of, variables_of
+from mlrl_core.task import TaskRunner
 
 from .landmarks import LandmarksWorld, demonstrations
 
@@ -107,7 +112,41 @@ def test_one_upper_module_per_task_on_the_pattern_of_its_modules(taught) -> None
     assert task.layer is not None and task.layer.n_states == 9 and task.layer.level == 2
     assert [m.id for m in task.layer.actions.modules] == ["C1.m0", "C2.m0"]
     assert third.task_module.uses == ("C2.m0", "C3.m0")  # C1, in use by accident in a few, is not part of it
-    assert coach.tasks["reach a"].layer is None
+    assert coach.tasks["reach a"].layer is None and coach.tasks["reach a"].top == "C1"
+    assert isinstance(task.layer.space, Activation) and task.layer.space.cuts == (CoachConfig().theta_avail, 1.0)
+    assert [la.id for la in task.layer.space.sources] == ["C1", "C2"]
+
+
+def test_the_coach_builds_an_ordinary_hierarchy(taught) -> None:
+    coach, _ = taught
+    h = coach.hierarchy
+    assert isinstance(h, Hierarchy)
+    assert [(la.id, la.level) for la in h.layers] == [("C1", 1), ("C2", 1), ("T2", 2), ("C3", 1), ("T3", 2)]
+    assert [la.id for la in h.levels[0]] == ["C1", "C2", "C3"] and [la.id for la in h.levels[1]] == ["T2", "T3"]
+    assert all(h.layer(m.layer.id) is m.layer for m in coach.modules)
+    assert {t.top for t in coach.tasks.values()} == {"C1", "T2", "T3"}
+
+
+def test_the_coach_hierarchy_round_trips_through_its_recipe(taught) -> None:
+    coach, _ = taught
+    r = recipe_of(coach.hierarchy)
+    assert r.layers[2].space.cuts == (CoachConfig().theta_avail, 1.0) and r.layers[2].space.levels == 3
+    assert recipe_of(build(r, variables_of(coach.hierarchy))) == r
+    assert recipe_of(build(r, WORLD.variables)) == r
+
+
+def test_the_coach_hierarchy_saves_and_loads(taught, tmp_path) -> None:
+    coach, _ = taught
+    h = coach.hierarchy
+    save(h, tmp_path / "coach")
+    back, _ = load(tmp_path / "coach")
+    assert recipe_of(back) == recipe_of(h)
+    for la in h.layers:
+        other = back.layer(la.id)
+        assert np.array_equal(other.values, la.values) and np.array_equal(other.q, la.q)
+        assert other.model.total == la.model.total
+    obs = WORLD.reset(np.random.default_rng(3))
+    assert back.states(obs) == h.states(obs)
 
 
 def test_two_subtasks_taught_at_once_give_two_modules() -> None:
@@ -140,17 +179,17 @@ def test_the_upper_module_sequences_its_subtasks_when_the_pattern_tells_them_apa
     task = coach.tasks["a then b"]
     a, b = coach.module("C1.m0"), coach.module("C2.m0")
     rng = np.random.default_rng(5)
+    target = demonstrations(world, ["a", "b"], 1, seed=2)[0][-1][0]  # standing at b, a visited
+    # The coach's modules are judged step by step, so the runner re-decides every step (no held macro actions).
+    runner = TaskRunner(coach.hierarchy, target, Timeouts(bottom=0, macro=0), rng, top=task.top)
+    assert [t.label for t in runner.targets] == ["T2.m0", "C2.m0"]
     done = 0
     for _ in range(100):
         obs = world.reset(rng)
+        runner.reset()
         seen_a = a.module.reached(a.grid.index(obs))
         for _ in range(80):
-            m = task.choose(obs)
-            if m is None:
-                obs = world.step(int(rng.integers(5)), rng)
-            else:
-                row = m.layer.q[m.grid.index(obs), :, m.module.index]
-                obs = world.step(int(row.argmax()) if row.max() > 0 else int(rng.integers(5)), rng)
+            obs = world.step(runner.act(obs)["move"], rng)
             seen_a |= a.module.reached(a.grid.index(obs))
             if b.module.reached(b.grid.index(obs)):
                 break

@@ -85,13 +85,15 @@ def s5_recipe() -> HierarchyRecipe:
     )
 
 
-def s6_recipe(threshold: float | None = None) -> HierarchyRecipe:
+def s6_recipe(threshold: float | None = None, cuts: tuple[float, ...] | None = None) -> HierarchyRecipe:
     move = PrimitiveSpec("move", tuple("NSEW."))
     subtasks = [
         layer(f"C{k}", 1, GridSpec((f"{n}_dx", f"{n}_dy")), move, [40], [f"reach_{n}"])
         for k, n in enumerate("abc", start=1)
     ]
     pattern = {"levels": 3} if threshold is None else {"threshold": threshold}
+    if cuts is not None:
+        pattern = {"cuts": cuts}
     goal = [8 if threshold is None else 3]
     tasks = [
         upper(f"T{k}", 2, uses, "pattern", uses, goal, **pattern) for k, uses in ((2, ("C1", "C2")), (3, ("C2", "C3")))
@@ -99,10 +101,10 @@ def s6_recipe(threshold: float | None = None) -> HierarchyRecipe:
     return HierarchyRecipe((*subtasks, *tasks))
 
 
-ALL = [s3_recipe, s4_recipe, s5_recipe, s6_recipe, lambda: s6_recipe(0.5)]
+ALL = [s3_recipe, s4_recipe, s5_recipe, s6_recipe, lambda: s6_recipe(0.5), lambda: s6_recipe(cuts=(0.3, 1.0))]
 
 
-@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S6", "S6-binary"])
+@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S6", "S6-binary", "S6-cuts"])
 def test_round_trips_through_hierarchy_dict_and_json(make) -> None:
     r = make()
     assert recipe_of(build(r, VARS)) == r
@@ -371,6 +373,9 @@ def test_spec_errors_name_the_field() -> None:
         (lambda: ActivationSpec(("A", "B")), "sources: winner reads one layer, got 2"),
         (lambda: ActivationSpec(("A",), "winner", threshold=0.5), "threshold: makes a binary pattern"),
         (lambda: ActivationSpec(("A", "A"), "pattern"), "sources: layer 'A' is listed twice"),
+        (lambda: ActivationSpec(("A",), "pattern", cuts=(0.5, 0.4)), "cuts: must be increasing numbers in (0, 1]"),
+        (lambda: ActivationSpec(("A",), "winner", cuts=(0.5,)), "cuts: shape a pattern"),
+        (lambda: ActivationSpec(("A",), "pattern", levels=4, cuts=(0.5,)), "levels: 1 cuts make 2 levels, got 4"),
         (lambda: GridSpec(("a", "b", "c", "d")), "variables: a grid takes 1 to 3 variables, got 4"),
         (lambda: PrimitiveSpec("w", ("a", "b"), rest=2), "rest: must index one of the 2 commands, got 2"),
         (lambda: ParallelSpec((WHEELS,)), "groups: a parallel action needs at least two groups, got 1"),
