@@ -1,7 +1,8 @@
 """The trace: every control step's layer states, active chain and motor command.
 
-It is the data behind the activation timelines of the paper's Figs. 11, 16 and 17. Goal activations need not be
-stored: a layer's values are fixed once it is built, so g is recovered from the recorded states.
+It is the data behind the activation timelines of the paper's Figs. 11, 16 and 17. Goal activations are not stored:
+during task execution a layer's values do not change, so g is recovered from the recorded states. A layer that keeps
+learning while it acts (online Q-learning) changes its values, and then only the states, not g, are exact history.
 """
 
 from __future__ import annotations

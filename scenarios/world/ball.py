@@ -27,8 +27,9 @@ class BallSpec:
     kicked one (about 5 m/s, sliding at first) rolls about 5 m: a thick carpet."""
     spinning_friction: float = 0.001
     restitution: float = 0.5
-    linear_damping: float = 0.02
-    """A little air drag; pybullet's default (0.04) halves a rolling ball's speed too quickly."""
+    damping: float = 0.02
+    """A little air drag, on both the ball's travel and its spin; pybullet's default (0.04) halves a rolling ball's
+    speed too quickly."""
 
     def part(self) -> Part:
         """The ball as a drawable part, centred on its body frame."""
@@ -57,8 +58,8 @@ class Ball:
             rollingFriction=spec.rolling_friction,
             spinningFriction=spec.spinning_friction,
             restitution=spec.restitution,
-            linearDamping=spec.linear_damping,
-            angularDamping=spec.linear_damping,
+            linearDamping=spec.damping,
+            angularDamping=spec.damping,
             physicsClientId=cid,
         )
 
