@@ -3,8 +3,9 @@
 from .actions import ActionSpace, Modules, Parallel, Primitive, wheel_labels
 from .activation import Activation
 from .construction import AutoConstruction, ConstructionConfig, Progress, assign_modules
-from .control import Commands, Controller, Explorer, Greedy, Timeouts
+from .control import Commands, Controller, Explorer, Greedy
 from .hierarchy import Hierarchy
+from .hold import MacroHold, Timeouts
 from .layer import Layer
 from .learners import ModelBased, QLearning, make_learner
 from .model import TransitionModel
@@ -34,6 +35,7 @@ __all__ = [
     "Hierarchy",
     "Layer",
     "LearningModule",
+    "MacroHold",
     "ModelBased",
     "Modules",
     "Observation",

@@ -15,8 +15,9 @@ import numpy as np
 
 from .actions import Primitive
 from .activation import Activation
-from .control import Commands, Controller, Explorer, Timeouts
+from .control import Commands, Controller, Explorer
 from .hierarchy import Hierarchy
+from .hold import Timeouts
 from .layer import Layer
 from .learners import LEARNERS, make_learner
 from .spaces import StateSpace
@@ -35,13 +36,13 @@ class ConstructionConfig:
     """Discount per (macro) transition."""
     min_visits: int = 5
     """A state counts as sufficiently visited, and so must be covered, after this many transitions from it."""
-    hold_timeout: int = 30
-    """Control steps a motor command is held at most when the bottom state does not change."""
+    hold_timeout: int = 31
+    """Control steps a motor command is sent at most while the bottom state does not change (`hold.py`)."""
     min_hold: int = 1
-    """Control steps a motor command is held at least. A robot standing on the border of two image cells flips
-    between them within a step or two; counted as transitions, that jitter swamps the model with moves that lead
-    nowhere, and a greedy module then dithers on the border."""
-    macro_timeout: int = 90
+    """Control steps a motor command is sent at least before a change of state ends it. A robot standing on the
+    border of two image cells flips between them within a step or two; counted as transitions, that jitter swamps
+    the model with moves that lead nowhere, and a greedy module then dithers on the border."""
+    macro_timeout: int = 91
     """Control steps a level-2 behaviour activation is held at most."""
     timeout_growth: float = 2.0
     """Each level above 2 may hold its activation this many times longer."""

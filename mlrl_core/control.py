@@ -1,15 +1,10 @@
 """Behaviour activation flowing down the hierarchy, with actions held as macro actions.
 
 A tree of frames, from the controlling layer down to the motors. Each frame holds its action (motor commands, the
-activation of one lower module, or one choice per actuator group) until the layer's state changes, the activated
-module reaches its goal, or a timeout expires. That holding is what lets a grid over image coordinates, where most
-33 ms steps change nothing, learn a model at all (DESIGN 3.3). The frame that explores records its layer's (macro)
-transitions.
-
-Above the bottom, a module acting for its goal re-decides on a state change only when the change is progress (its
-goal activation rose). A winner state is an abstraction that hides where inside it the robot stands, so two
-neighbouring states can each recommend the module that leads back into the other; committing to the activated
-module until it improves matters breaks that cycle.
+activation of one lower module, or one choice per actuator group) by the rule of `hold.py`: until the layer's
+state changes, the activated module reaches its goal, or a timeout expires. That holding is what lets a grid over
+image coordinates, where most 33 ms steps change nothing, learn a model at all (DESIGN 3.3). The frame that
+explores records its layer's (macro) transitions.
 """
 
 from __future__ import annotations
@@ -21,6 +16,7 @@ import numpy as np
 
 from .actions import Modules, Parallel, Primitive
 from .hierarchy import Hierarchy
+from .hold import MacroHold, Timeouts
 from .layer import Layer
 from .spaces import LOST
 from .trace import Trace
@@ -84,32 +80,13 @@ def module_chooser(layer: Layer, k: int) -> Greedy:
 
 
 @dataclass
-class Timeouts:
-    """How long a layer may hold one action, in control steps."""
-
-    bottom: int = 30
-    macro: int = 90
-    growth: float = 2.0
-    min_hold: int = 1
-    """Control steps a motor command is held at least (see ConstructionConfig.min_hold)."""
-
-    def for_level(self, level: int) -> int:
-        if level <= 1:
-            return self.bottom
-        return int(round(self.macro * self.growth ** (level - 2)))
-
-
-@dataclass
 class Frame:
     """One layer's part of the active tree: who chooses there, the action it holds, and the frames below."""
 
     layer: Layer
     chooser: Chooser
-    timeout: int
+    hold: MacroHold
     record: bool = False
-    action: int = -1
-    start: int = LOST
-    held: int = 0
     children: list[Frame] = field(default_factory=list)
 
 
@@ -137,12 +114,17 @@ class Controller:
 
     def take_control(self, layer: Layer, chooser: Chooser, *, record: bool = False) -> None:
         """Put `chooser` in charge of `layer`; the frames below follow its choices."""
-        self.root = Frame(layer, chooser, self.timeouts.for_level(layer.level), record=record)
+        self.root = self._frame(layer, chooser, record=record)
+
+    def _frame(self, layer: Layer, chooser: Chooser, *, record: bool = False) -> Frame:
+        """A frame holding nothing yet; above the bottom, a module acting for its goal moves on only on progress."""
+        progress = chooser.values if layer.level > 1 and isinstance(chooser, Greedy) else None
+        return Frame(layer, chooser, self.timeouts.hold(layer.level, progress), record=record)
 
     def interrupt(self) -> None:
         """Drop every held action without recording it, e.g. when the world was reset under the robot."""
         if self.root is not None:
-            self.root.action, self.root.start, self.root.held = -1, LOST, 0
+            self.root.hold.drop()
             self.root.children = []
 
     def conclude(self, obs: Observation) -> None:
@@ -151,9 +133,9 @@ class Controller:
         stack = [self.root] if self.root is not None else []
         while stack:
             f = stack.pop()
-            s = states[f.layer.id]
-            if f.record and f.action >= 0 and f.start != LOST and s != LOST and s != f.start:
-                f.layer.observe(f.start, f.action, s)
+            s, h = states[f.layer.id], f.hold
+            if f.record and h.counted(s) and s != h.start:
+                f.layer.observe(h.start, h.action, s)
             stack.extend(f.children)
         self.interrupt()
 
@@ -187,35 +169,26 @@ class Controller:
         return commands
 
     def _run(self, f: Frame, states: dict[str, int], commands: Commands) -> None:
-        s = states[f.layer.id]
-        f.held += 1
-        if f.action < 0 or self._moved_on(f, s) or f.held > f.timeout or self._lower_reached(f, states):
-            if f.record and f.action >= 0 and f.start != LOST and s != LOST:
-                f.layer.observe(f.start, f.action, s)
+        s, h = states[f.layer.id], f.hold
+        if h.step(s, reached=self._lower_reached(f, states)):
+            if f.record and h.counted(s):
+                f.layer.observe(h.start, h.action, s)
             a = f.chooser.choose(s, self.rng, self._allowed(f, states))
-            if a != f.action:
+            if a != h.action:
                 f.children = [
-                    Frame(low, module_chooser(low, k), self.timeouts.for_level(low.level))
+                    self._frame(low, module_chooser(low, k))
                     for low, k in ((self.hierarchy.layer(lid), k) for lid, k in activated(f.layer, a))
                 ]
-            f.action, f.start, f.held = a, s, 0
+            h.begin(s, a)
         acts = f.layer.actions
         if isinstance(acts, Primitive):
-            commands[acts.actuator] = f.action
+            commands[acts.actuator] = h.action
         elif isinstance(acts, Parallel):
-            for g, c in zip(acts.groups, acts.split(f.action), strict=True):
+            for g, c in zip(acts.groups, acts.split(h.action), strict=True):
                 if isinstance(g, Primitive):
                     commands[g.actuator] = c
         for child in f.children:
             self._run(child, states, commands)
-
-    def _moved_on(self, f: Frame, s: int) -> bool:
-        """Whether the frame's state changed in a way that calls for a new decision."""
-        if s == f.start or (f.layer.level == 1 and f.held < self.timeouts.min_hold):
-            return False
-        if f.layer.level == 1 or not isinstance(f.chooser, Greedy) or s == LOST or f.start == LOST:
-            return True
-        return bool(f.chooser.values[s] > f.chooser.values[f.start])
 
     def _allowed(self, f: Frame, states: dict[str, int]) -> np.ndarray | None:
         """Activating lower modules that all stand in their goals already would do nothing, so it is not offered."""
@@ -246,9 +219,9 @@ class Controller:
 
     def _lower_reached(self, f: Frame, states: dict[str, int]) -> bool:
         """Whether every module that the frame activates has reached its goal."""
-        if f.action < 0 or not f.children:
+        if f.hold.action < 0 or not f.children:
             return False
-        pairs = zip(f.children, activated(f.layer, f.action), strict=True)
+        pairs = zip(f.children, activated(f.layer, f.hold.action), strict=True)
         return all(c.layer.modules[k].reached(states[c.layer.id]) for c, (_, k) in pairs)
 
 
@@ -269,32 +242,28 @@ class Recorder:
     """Counts a layer's own macro transitions while something else drives its actuator (DESIGN 3.3).
 
     Where several layers share one actuator, or a random explorer drives all actuators at once, each layer records
-    its transitions under the command that was held, from one change of its own state to the next.
+    its transitions under the command that was held, from one change of its own state to the next (`hold.py`); a
+    change of the command ends the hold too.
     """
 
     layer: Layer
     timeout: int
     min_hold: int = 1
-    _start: int = LOST
-    _action: int = -1
-    _held: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.layer.actions, Primitive):
             raise TypeError(f"layer {self.layer.id} acts through modules; only motor layers are recorded this way")
+        self._hold = MacroHold(self.timeout, self.min_hold)
 
     def step(self, state: int, commands: Commands) -> None:
         """Call once per control step with the layer's state before `commands` are sent."""
         a = commands[self.layer.actions.actuator]  # type: ignore[union-attr]
-        self._held += 1
-        ended = self._action >= 0 and (
-            a != self._action or self._held > self.timeout or (state != self._start and self._held >= self.min_hold)
-        )
-        if ended and self._start != LOST and state != LOST:
-            self.layer.observe(self._start, self._action, state)
-        if ended or self._action < 0:
-            self._start, self._action, self._held = state, a, 0
+        h = self._hold
+        if h.step(state) or a != h.action:
+            if h.counted(state):
+                self.layer.observe(h.start, h.action, state)
+            h.begin(state, a)
 
     def interrupt(self) -> None:
         """Forget the held command, e.g. after a reset."""
-        self._start, self._action, self._held = LOST, -1, 0
+        self._hold.drop()

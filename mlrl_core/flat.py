@@ -11,8 +11,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .actions import Parallel, Primitive
-from .control import Commands, Controller, Explorer, Timeouts
+from .control import Commands, Controller, Explorer
 from .hierarchy import Hierarchy
+from .hold import Timeouts
 from .layer import Layer
 from .learners import make_learner
 from .spaces import StateSpace

@@ -13,6 +13,7 @@ import numpy as np
 
 from .actions import Modules, Parallel, Primitive
 from .activation import Activation
+from .hold import Timeouts
 from .layer import Layer
 from .learners import make_learner
 from .spaces import LOST
@@ -22,7 +23,10 @@ from .variables import Observation
 class Hierarchy:
     """Layers grouped into levels, bottom first."""
 
-    def __init__(self, bottom: Layer | list[Layer]) -> None:
+    def __init__(self, bottom: Layer | list[Layer], *, timeouts: Timeouts | None = None) -> None:
+        self.timeouts = timeouts
+        """How long its layers hold their actions when a `TaskRunner` is given no timeouts (`hold.py`); None: the
+        controller's defaults, `Timeouts()`. The coach's hierarchy decides on every step (S6)."""
         self.layers: list[Layer] = []
         """Every layer, in an order where each comes after the layers it reads (bottom first)."""
         self._by_id: dict[str, Layer] = {}

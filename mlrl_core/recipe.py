@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from .construction import ConstructionConfig
+from .hold import Timeouts
 from .recipe_specs import (
     ActionSpec,
     ActivationSpec,
@@ -46,11 +47,16 @@ class HierarchyRecipe:
     """The layers; kept in an order where each follows the layers it depends on."""
     auto: ConstructionConfig | None = None
     """S3: grow levels above the declared bottom layer by coverage and stacking (`recipe_build.construction`)."""
+    timeouts: Timeouts | None = None
+    """How long the layers hold their actions when the hierarchy runs (`Hierarchy.timeouts`); None: the
+    controller's defaults. An `auto` recipe gives them as its hold_timeout, min_hold and macro_timeout."""
 
     def __post_init__(self) -> None:
         layers = tuple(self.layers)
         if not layers:
             raise RecipeError("layers", "a hierarchy needs at least one layer")
+        if self.auto is not None and self.timeouts is not None:
+            raise RecipeError("timeouts", "an auto recipe holds by auto's hold_timeout, min_hold and macro_timeout")
         ids = [la.id for la in layers]
         twice = next((k for k, i in enumerate(ids) if i in ids[:k]), None)
         if twice is not None:

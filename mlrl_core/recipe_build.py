@@ -111,7 +111,7 @@ def build(recipe: HierarchyRecipe, variables: Variables) -> Hierarchy:
             layer.add_module(frozenset(m.goal), name=m.name)
         layer.plan()
         built[spec.id] = layer
-    return Hierarchy(list(built.values()))
+    return Hierarchy(list(built.values()), timeouts=recipe.timeouts)
 
 
 def _actions(spec: ActionSpec, recipe: HierarchyRecipe, built: dict[str, Layer]) -> ActionSpace:
@@ -129,7 +129,7 @@ def _group(spec: GroupSpec, recipe: HierarchyRecipe, built: dict[str, Layer]) ->
 
 
 def recipe_of(hierarchy: Hierarchy, *, auto: ConstructionConfig | None = None) -> HierarchyRecipe:
-    """The recipe that rebuilds `hierarchy`'s structure (its layers, spaces, actions and module goals)."""
+    """The recipe that rebuilds `hierarchy`'s structure (its layers, spaces, actions, module goals and timeouts)."""
     layers = []
     for i, layer in enumerate(hierarchy.layers):
         where = f"layers[{i}] ({layer.id!r})"
@@ -147,7 +147,7 @@ def recipe_of(hierarchy: Hierarchy, *, auto: ConstructionConfig | None = None) -
                 modules,
             )
         )
-    return HierarchyRecipe(tuple(layers), auto)
+    return HierarchyRecipe(tuple(layers), auto, hierarchy.timeouts)
 
 
 def _name_of(module: LearningModule, where: str) -> str:

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .actions import Modules
-from .control import Commands, Controller, Greedy, Timeouts, rest_commands
+from .control import Commands, Controller, Greedy, rest_commands
 from .hierarchy import Hierarchy
+from .hold import Timeouts
 from .layer import Layer
 from .spaces import LOST
 from .variables import Observation
@@ -76,15 +77,16 @@ class TaskRunner:
         self,
         hierarchy: Hierarchy,
         target: Observation,
-        timeouts: Timeouts,
+        timeouts: Timeouts | None,
         rng: np.random.Generator,
         *,
         top: str | None = None,
     ) -> None:
-        """`top` names the layer that stands for the task, where a hierarchy holds several tasks (S6)."""
+        """`timeouts` None: the hierarchy's own (`Hierarchy.timeouts`), else the controller's defaults. `top` names
+        the layer that stands for the task, where a hierarchy holds several tasks (S6)."""
         self.hierarchy = hierarchy
         self.targets = targets_of(hierarchy, target, top)
-        self.controller = Controller(hierarchy, timeouts, rng)
+        self.controller = Controller(hierarchy, timeouts or hierarchy.timeouts or Timeouts(), rng)
         self._rest = rest_commands(hierarchy)
         self.depth = -1
         """Index into `targets` of the layer in control; -1 before the first step."""

@@ -61,11 +61,11 @@ class HierarchySpec(_Strict):
     gamma: float = Field(0.9, gt=0.0, lt=1.0)
     min_visits: int = Field(5, ge=1)
     """States visited fewer times get no module of their own."""
-    hold_timeout: int = Field(30, ge=1)
-    """Control steps a bottom-layer action is held at most while the state does not change."""
+    hold_timeout: int = Field(31, ge=1)
+    """Control steps a bottom-layer action is held at most while the state does not change (mlrl_core.hold)."""
     min_hold: int = Field(1, ge=1)
     """Control steps a bottom-layer action is held at least, so jitter across a cell border is no transition."""
-    macro_timeout: int = Field(90, ge=1)
+    macro_timeout: int = Field(91, ge=1)
     """Control steps a higher layer's choice of lower module is held at most."""
     max_levels: int = Field(6, ge=1)
     learner: Literal["model_based", "q_learning"] = "model_based"

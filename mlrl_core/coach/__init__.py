@@ -8,11 +8,19 @@ module per task on the pattern of the goal state activations of the modules the 
     coach = Coach(variables, actions, CoachConfig(), np.random.default_rng(seed))
     report = coach.instruct("chase", demonstrations)   # [(observation, action), ...] per demonstration
     print("\\n".join(report.lines()))
-    runner = TaskRunner(coach.hierarchy, target, Timeouts(bottom=0, macro=0), rng, top=coach.tasks["chase"].top)
+    runner = TaskRunner(coach.hierarchy, target, None, rng, top=coach.tasks["chase"].top)  # its own timeouts
 
 `coach.hierarchy` is an ordinary `Hierarchy`: every subtask layer at level 1, every task layer at level 2, so
-`recipe_of` describes it and `persistence.save` stores it. Timeouts of 0 re-decide every step, as the modules were
-judged along the instructions; held macro actions stall where a subtask layer cannot place the observation.
+`recipe_of` describes it and `persistence.save` stores it, its timeouts included.
+
+It runs deciding on every step (`CoachConfig.timeouts`), not with the held macro actions of S3: the coach gave a
+command on every step, its modules were judged available step by step, and its task layers learned which module
+is in use at each step. Holding would also undo a subtask whose end is finer than its module's grid. A goal cell
+of a 9 x 9 grid spans several positions, so the task layer hands over to the next module before the coach's end
+point is reached, e.g. one step off the landmark whose visit reveals the next one. Where that module cannot yet
+place the observation it wanders. A wandering command held for up to `Timeouts.bottom` steps runs out of the cell
+or stands still, and a task layer that re-decides only on progress does not call the first module back. Deciding
+on every step makes the wander a random walk around the cell, which finds the point (tests/core/test_coach.py).
 
 - `instructions.py`: checking demonstrations; macro transitions from them;
 - `availability.py`: steps 1-2, available modules and unknown segments;

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..actions import Modules, Primitive
 from ..hierarchy import Hierarchy
+from ..hold import Timeouts
 from ..layer import Layer
 from ..spaces import Grid
 from ..variables import Observation, Variable
@@ -63,7 +64,10 @@ class CoachConfig:
     gamma: float = 0.9
     """Discount per macro transition of every module the coach creates."""
     hold_timeout: int = 30
-    """A stay in one state longer than this many steps counts as a self-transition."""
+    """Reading the instructions, a stay of this many steps in one state counts as a self-transition (`hold.py`)."""
+    timeouts: Timeouts = Timeouts(bottom=1, macro=1)
+    """How the coach's hierarchy holds actions when it runs (`Hierarchy.timeouts`): one step each, so that it
+    decides on every step, as the coach did and as its modules were judged (see the package docstring)."""
     learn_existing: bool = True
     """Existing modules' models also learn a new task's instructions (off-policy) before availability is judged."""
     max_new_modules: int = 6
@@ -212,7 +216,7 @@ class Coach:
             ids.add(m.id)
         self.modules = list(self.modules)
         self.instructions: list[CoachInstruction] = []
-        self.hierarchy = Hierarchy([])
+        self.hierarchy = Hierarchy([], timeouts=self.config.timeouts)
         for m in self.modules:
             if all(la is not m.layer for la in self.hierarchy.layers):
                 self.hierarchy.add(m.layer)

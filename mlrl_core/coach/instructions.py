@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions import Primitive
+from ..hold import MacroHold
 from ..variables import Observation, Variable
 
 Demonstration = Sequence[tuple[Observation, int]]
@@ -89,24 +90,24 @@ def read_instructions(
 def macro_transitions(states: Sequence[int], actions: Sequence[int], hold_timeout: int) -> list[tuple[int, int, int]]:
     """The (macro) transitions of one instruction on a discrete space: (state, action, next state) per state change.
 
-    The learner holds an action until its state changes (DESIGN 3.3); a coach need not, so the action of a stay is
-    the one the coach gave most often during it (ties: the latest). A stay of `hold_timeout` steps is recorded as a
-    self-transition. A negative state (not placeable) or action (unknown) breaks the stay unrecorded.
+    A stay in one state ends as the learner's held action would (`hold.py`): on a change of state, or after
+    `hold_timeout` steps as a self-transition. A coach need not hold, so the action of a stay is the one the coach
+    gave most often during it (ties: the latest). A negative state (not placeable) or action (unknown) breaks the
+    stay unrecorded.
     """
     out: list[tuple[int, int, int]] = []
-    start, held = -1, 0
+    hold = MacroHold(hold_timeout)
     tally: dict[int, int] = {}
     latest: dict[int, int] = {}
     for t, (s, a) in enumerate(zip(states, actions, strict=True)):
-        if start >= 0 and s >= 0 and held > 0 and (s != start or held >= hold_timeout):
-            out.append((start, max(tally, key=lambda k: (tally[k], latest[k])), s))
-            start, held, tally, latest = s, 0, {}, {}
+        if hold.step(s):
+            if hold.counted(s):
+                out.append((hold.start, max(tally, key=lambda k: (tally[k], latest[k])), s))
+            hold.begin(s, a)
+            tally, latest = {}, {}
         if s < 0 or a < 0:
-            start, held, tally, latest = -1, 0, {}, {}
+            hold.drop()
             continue
-        if start < 0:
-            start = s
         tally[a] = tally.get(a, 0) + 1
         latest[a] = t
-        held += 1
     return out

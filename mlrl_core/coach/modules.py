@@ -121,7 +121,7 @@ class TaskModule:
 
     A task that uses a single subtask module needs no upper module (S6: task 1 gives one module); then `layer`
     and `module` are None and that subtask module stands for the task. Run it with
-    `TaskRunner(coach.hierarchy, target, timeouts, rng, top=task.top)`.
+    `TaskRunner(coach.hierarchy, target, None, rng, top=task.top)`, on the hierarchy's own timeouts.
     """
 
     task: str

@@ -80,7 +80,7 @@ class PickPlace:
         return self.observe()
 
 
-TIMEOUTS = Timeouts(bottom=6, macro=12)
+TIMEOUTS = Timeouts(bottom=7, macro=13)
 
 
 def learn_hierarchy(world: PickPlace, rng: np.random.Generator, lower_steps: int, upper_steps: int) -> Hierarchy:
@@ -92,7 +92,7 @@ def learn_hierarchy(world: PickPlace, rng: np.random.Generator, lower_steps: int
     gripper = Layer("G", 1, spaces["gripper"], GRIPPER, gamma=0.9)
     h = Hierarchy([vehicle, obj, gripper])
     # Learning stage for the lower modules: random commands for both actuators, each layer counting its own moves.
-    recorders = [Recorder(layer, timeout=6) for layer in (vehicle, obj, gripper)]
+    recorders = [Recorder(layer, timeout=7) for layer in (vehicle, obj, gripper)]
     obs = world.reset()
     commands: dict[str, int] = {}
     for t in range(lower_steps):

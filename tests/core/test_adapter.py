@@ -18,7 +18,7 @@ def test_a_two_level_hierarchy_learns_frozen_lake() -> None:
     env = gym.make("FrozenLake-v1", map_name="4x4", is_slippery=False, max_episode_steps=100)
     driver = EnvDriver(env, cell, lambda c: c["move"])
     actions = Primitive("move", ("left", "down", "right", "up"), rest=0)
-    config = ConstructionConfig(steps=(20_000, 10_000), theta_cover=0.6, hold_timeout=3, macro_timeout=12)
+    config = ConstructionConfig(steps=(20_000, 10_000), theta_cover=0.6, hold_timeout=4, macro_timeout=13)
     builder = AutoConstruction(Grid([ROW, COL], SIZE, name="cell"), actions, config, np.random.default_rng(0))
     driver.reset(seed=0)
     while not builder.done:

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from mlrl_core import Grid, Hierarchy, Layer, Primitive, Variable
+from mlrl_core import Grid, Hierarchy, Layer, Primitive, Timeouts, Variable
 from mlrl_core.activation import Activation
 from mlrl_core.coach import (
     Coach,
@@ -19,7 +19,6 @@ from mlrl_core.coach import (
     unknown_segments,
 )
 from mlrl_core.coach.availability import Judgement
-from mlrl_core.control import Timeouts
 from mlrl_core.persistence import load, save
 from mlrl_core.recipe_build import build, recipe_of, variables_of
 from mlrl_core.task import TaskRunner
@@ -131,6 +130,7 @@ def test_the_coach_hierarchy_round_trips_through_its_recipe(taught) -> None:
     coach, _ = taught
     r = recipe_of(coach.hierarchy)
     assert r.layers[2].space.cuts == (CoachConfig().theta_avail, 1.0) and r.layers[2].space.levels == 3
+    assert r.timeouts == CoachConfig().timeouts
     assert recipe_of(build(r, variables_of(coach.hierarchy))) == r
     assert recipe_of(build(r, WORLD.variables)) == r
 
@@ -140,7 +140,7 @@ def test_the_coach_hierarchy_saves_and_loads(taught, tmp_path) -> None:
     h = coach.hierarchy
     save(h, tmp_path / "coach")
     back, _ = load(tmp_path / "coach")
-    assert recipe_of(back) == recipe_of(h)
+    assert recipe_of(back) == recipe_of(h) and back.timeouts == h.timeouts == CoachConfig().timeouts
     for la in h.layers:
         other = back.layer(la.id)
         assert np.array_equal(other.values, la.values) and np.array_equal(other.q, la.q)
@@ -180,8 +180,9 @@ def test_the_upper_module_sequences_its_subtasks_when_the_pattern_tells_them_apa
     a, b = coach.module("C1.m0"), coach.module("C2.m0")
     rng = np.random.default_rng(5)
     target = demonstrations(world, ["a", "b"], 1, seed=2)[0][-1][0]  # standing at b, a visited
-    # The coach's modules are judged step by step, so the runner re-decides every step (no held macro actions).
-    runner = TaskRunner(coach.hierarchy, target, Timeouts(bottom=0, macro=0), rng, top=task.top)
+    # No timeouts given: the runner takes the hierarchy's own, the coach's, which decide on every step.
+    assert coach.hierarchy.timeouts == Timeouts(bottom=1, macro=1)
+    runner = TaskRunner(coach.hierarchy, target, None, rng, top=task.top)
     assert [t.label for t in runner.targets] == ["T2.m0", "C2.m0"]
     done = 0
     for _ in range(100):
@@ -194,7 +195,7 @@ def test_the_upper_module_sequences_its_subtasks_when_the_pattern_tells_them_apa
             if b.module.reached(b.grid.index(obs)):
                 break
         done += seen_a and b.module.reached(b.grid.index(obs))
-    assert done >= 85
+    assert done >= 95  # 98 of 100 episodes; held macro actions (Timeouts()) manage 11
 
 
 def test_self_practice_adds_to_the_new_modules_model() -> None:

@@ -8,7 +8,7 @@ from mlrl_core.construction import assign_modules
 
 from .worlds import RoomsWorld
 
-CONFIG = ConstructionConfig(steps=(20_000, 20_000), theta_cover=0.6, gamma=0.9, hold_timeout=3, macro_timeout=20)
+CONFIG = ConstructionConfig(steps=(20_000, 20_000), theta_cover=0.6, gamma=0.9, hold_timeout=4, macro_timeout=21)
 
 
 def build(seed: int, world: RoomsWorld, config: ConstructionConfig = CONFIG) -> AutoConstruction:
@@ -92,7 +92,7 @@ def test_same_seed_same_hierarchy() -> None:
 
 def test_assignment_skips_rarely_visited_states() -> None:
     world = RoomsWorld(9, seed=1)
-    config = ConstructionConfig(steps=(200,), hold_timeout=3)
+    config = ConstructionConfig(steps=(200,), hold_timeout=4)
     builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
     obs = world.reset((0, 0))
     for _ in range(199):
@@ -134,7 +134,7 @@ def test_assignment_gives_no_module_to_the_not_seen_state() -> None:
 
 def test_the_papers_q_learning_builds_a_hierarchy_that_reaches_its_targets() -> None:
     world = RoomsWorld(7, seed=1)
-    config = ConstructionConfig(steps=(8000, 8000), hold_timeout=3, macro_timeout=20, learner="q_learning")
+    config = ConstructionConfig(steps=(8000, 8000), hold_timeout=4, macro_timeout=21, learner="q_learning")
     builder = build(0, world, config)
     layers = builder.hierarchy.layers
     assert [la.learner.kind for la in layers] == ["q_learning"] * len(layers)

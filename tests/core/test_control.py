@@ -18,7 +18,7 @@ def held_lengths(min_hold: int) -> list[int]:
     runs, last_start = [], None
     for _ in range(400):
         obs = world.step(builder.act(obs))
-        if frame.held == 0:
+        if frame.hold.held == 0:
             if last_start is not None:
                 runs.append(builder.steps_done - last_start)
             last_start = builder.steps_done
@@ -28,7 +28,7 @@ def held_lengths(min_hold: int) -> list[int]:
 def test_min_hold_keeps_a_motor_command_for_at_least_that_many_steps() -> None:
     assert min(held_lengths(1)) == 1
     runs = held_lengths(4)
-    assert min(runs) >= 4 and max(runs) <= 9
+    assert min(runs) >= 4 and max(runs) <= 8  # the timeout, hold_timeout=8
 
 
 def test_min_hold_must_fit_the_timeout() -> None:

@@ -10,8 +10,7 @@ exploration, whether the flat learner ever sees the long carry it needs is a mat
 import numpy as np
 import pytest
 
-from mlrl_core import Parallel, Product, TaskRunner
-from mlrl_core.control import Timeouts
+from mlrl_core import Parallel, Product, TaskRunner, Timeouts
 from mlrl_core.flat import FlatBaseline
 
 from .pickplace import GRIPPER, MOVER, TIMEOUTS, PickPlace, learn_hierarchy, success_rate
@@ -27,7 +26,7 @@ def flat_success(budget: int, seed: int) -> float:
     world = PickPlace(seed, TRACK)
     sp = world.spaces()
     space = Product(Product(sp["vehicle"], sp["object"]), sp["gripper"])
-    flat = FlatBaseline(space, Parallel((MOVER, GRIPPER)), budget, np.random.default_rng(seed), timeouts=Timeouts(6))
+    flat = FlatBaseline(space, Parallel((MOVER, GRIPPER)), budget, np.random.default_rng(seed), timeouts=Timeouts(7))
     obs = world.reset()
     while not flat.done:
         obs = world.step(flat.act(obs))

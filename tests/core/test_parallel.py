@@ -52,7 +52,7 @@ def test_parallel_splits_and_joins() -> None:
 def test_recorder_counts_only_changes_of_its_own_state() -> None:
     world = PickPlace(0)
     vehicle = Layer("V", 1, world.spaces()["vehicle"], MOVER, gamma=0.9)
-    rec = Recorder(vehicle, timeout=5)
+    rec = Recorder(vehicle, timeout=6)
     world.x = 0
     obs = world.observe()
     for cmd in [2, 2, 2, 1, 1]:

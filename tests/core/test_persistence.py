@@ -378,7 +378,7 @@ def test_learned_values_out_of_range_are_refused(tmp_path, key, mutate, message)
     from mlrl_core.persistence import layer_arrays
 
     world = RoomsWorld(5, seed=0)
-    config = ConstructionConfig(steps=(2000, 1000), hold_timeout=3, macro_timeout=10)
+    config = ConstructionConfig(steps=(2000, 1000), hold_timeout=4, macro_timeout=11)
     builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
     obs = world.reset()
     while not builder.done:

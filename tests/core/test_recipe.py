@@ -101,10 +101,23 @@ def s6_recipe(threshold: float | None = None, cuts: tuple[float, ...] | None = N
     return HierarchyRecipe((*subtasks, *tasks))
 
 
-ALL = [s3_recipe, s4_recipe, s5_recipe, s6_recipe, lambda: s6_recipe(0.5), lambda: s6_recipe(cuts=(0.3, 1.0))]
+def s6_stepwise() -> HierarchyRecipe:
+    """S6 as the coach makes it: a hierarchy that decides on every step."""
+    return HierarchyRecipe(s6_recipe().layers, timeouts=Timeouts(bottom=1, macro=1))
 
 
-@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S6", "S6-binary", "S6-cuts"])
+ALL = [
+    s3_recipe,
+    s4_recipe,
+    s5_recipe,
+    s6_recipe,
+    lambda: s6_recipe(0.5),
+    lambda: s6_recipe(cuts=(0.3, 1.0)),
+    s6_stepwise,
+]
+
+
+@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S6", "S6-binary", "S6-cuts", "S6-timeouts"])
 def test_round_trips_through_hierarchy_dict_and_json(make) -> None:
     r = make()
     assert recipe_of(build(r, VARS)) == r
@@ -146,7 +159,7 @@ def test_s5_parallel_action_drives_both_actuator_groups() -> None:
     assert up.n_states == 2**7 and up.actions.n == 4 * 3
     assert [m.id for m in h.layer("vehicle").modules][:2] == ["vehicle.chase_ball", "vehicle.goal_front"]
     assert up.actions.describe(up.actions.join((1, 2))) == "activate vehicle.goal_front + activate kicker.home"
-    control = Controller(h, Timeouts(5, 10), np.random.default_rng(3))
+    control = Controller(h, Timeouts(6, 11), np.random.default_rng(3))
     control.take_control(up, Explorer("explore", up.actions.n))
     obs = {v.name: 0.1 for v in VARS}
     commands = control.act(obs)
@@ -276,7 +289,7 @@ def broken(path: list, value) -> dict:
 @pytest.mark.parametrize(
     ("path", "value", "message"),
     [
-        (["colour"], 1, "colour: unknown field; HierarchyRecipe has ['layers', 'auto']"),
+        (["colour"], 1, "colour: unknown field; HierarchyRecipe has ['layers', 'auto', 'timeouts']"),
         (["layers", 0, "space"], KeyError, "layers[0].space: missing; LayerSpec needs it"),
         (["layers", 0, "level"], "1", "layers[0].level: must be an integer, got str '1'"),
         (
@@ -318,6 +331,8 @@ def broken(path: list, value) -> dict:
             "layers[1].level: a layer whose state is an activation of lower modules sits at level 2 or up",
         ),
         (["auto", "theta_cover"], 0, "auto: theta_cover must lie in (0, 1], got 0.0"),
+        (["timeouts"], {"bottom": 0}, "timeouts: min_hold must lie in [1, bottom timeout=0], got 1"),
+        (["timeouts"], {"bottom": 5}, "timeouts: an auto recipe holds by auto's hold_timeout, min_hold and macro"),
         (["layers", 1, "gamma"], True, "layers[1].gamma: must be a number, got bool True"),
     ],
 )

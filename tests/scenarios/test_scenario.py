@@ -26,7 +26,7 @@ def test_navigation_scenario_fields() -> None:
     assert s.learning.steps == (120000, 40000, 25000, 15000)
     h = s.hierarchy
     got = (h.kind, h.theta_cover, h.gamma, h.min_visits, h.hold_timeout, h.min_hold, h.macro_timeout, h.max_levels)
-    assert got == ("auto", 0.8, 0.9, 5, 30, 6, 90, 6)
+    assert got == ("auto", 0.8, 0.9, 5, 31, 6, 91, 6)
     assert [(sp.name, sp.variables, sp.bins) for sp in s.bottom.spaces] == [
         ("goal persp", ("goal_persp_x", "goal_persp_y"), 9),
         ("goal omni", ("goal_omni_x", "goal_omni_y"), 9),
