@@ -2,8 +2,8 @@
 
 The world (`SoccerWorld`) holds the bodies, the sensor rig turns the robot's pose into the observation, and a task
 object says where episodes start and when they succeed. `step()` is the learning loop's inner call, about 200,000
-times per experiment, so it does one motor command, one physics step, one pose read and the analytic sensors;
-it never renders.
+times per experiment, so it does one motor command, one physics step, the reads of the true state its tests need
+(`step_world`) and the analytic sensors; it never renders.
 """
 
 from __future__ import annotations
@@ -116,23 +116,22 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (1/30 s); see the class for the action's layout."""
+        state, success, failure, truncated = self.step_world(action)
+        obs = self.sensors.observe(*state.robot, self._placement(state))
+        return obs, float(success), success or failure, truncated, self._info(state, success, failure)
+
+    def step_world(self, action: int) -> tuple[WorldState, bool, bool, bool]:
+        """`step` without the sensors: the physics, the true world state and the task's tests, as
+        (state, success, failure, truncated). `mlrl-lab bench` measures sensing and learning against it."""
         a = int(action)
         if not 0 <= a < self.n_actions:
             raise ValueError(f"action must be in [0, {self.n_actions}), got {action!r}")
-        world = self.world
-        world.step(a)
-        pose = world.robot_pose()
-        if not self._has_ball:  # S3: the robot's pose is the whole state; keep its inner loop lean
-            state = WorldState(pose)
-            success = self._task.success(state)
-            truncated = not success and world.steps >= self._task.max_steps
-            return self.sensors.observe(*pose), float(success), success, truncated, self._info(state, success, False)
-        state = self._state(pose)
+        self.world.step(a)
+        state = self._state(self.world.robot_pose())
         success = self._task.success(state)
         failure = not success and self._task.failure(state)
-        truncated = not (success or failure) and world.steps >= self._task.max_steps
-        obs = self.sensors.observe(*pose, self._placement(state))
-        return obs, float(success), success or failure, truncated, self._info(state, success, failure)
+        truncated = not (success or failure) and self.world.steps >= self._task.max_steps
+        return state, success, failure, truncated
 
     def split_action(self, action: int) -> tuple[int, int]:
         """(wheel command 0-8, paddle level 0-2) of a flat action; the paddle level is 0 without a kicker."""

@@ -1,9 +1,12 @@
 """`mlrl-lab bench`: the performance figures of DESIGN §6, measured side by side in one run.
 
-- `physics_only_steps_per_s`: the S5 (`kicker`) world stepped with random actions, no sensing.
-- `learning_steps_per_s`: the same world with its logical sensors and S3's learner (the automatic construction's
-  bottom layer on the goal's perspective and omni centroids) choosing the actions.
-- `pipeline_ratio`: the second over the first.
+- `learning_steps_per_s`: the S5 (`kicker`) world with its logical sensors and S3's learner (the automatic
+  construction's bottom layer on the goal's perspective and omni centroids) choosing the actions: random wheel
+  commands, each held a while, as S3's exploration does.
+- `physics_only_steps_per_s`: the same world replaying those same actions with no sensing and no learner
+  (`SoccerEnv.step_world`: physics, the true state, the task's tests). One trajectory for both, so the two differ
+  by exactly the sensors and the learner.
+- `pipeline_ratio`: the first over the second.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
 - `hierarchy_us_per_step`, `module_replans_per_s`: the learning system's own costs (see `bench_core`).
@@ -33,16 +36,16 @@ NEVER = 10**9  # a level budget that is never spent, so only exploration is meas
 WHEELS = wheel_actions().actuator
 
 
-def physics_only(steps: int, seed: int = 0) -> float:
-    """Control steps per second of the S5 world with random actions and no sensing."""
+def physics_only(actions: list[int], seed: int = 0) -> float:
+    """Control steps per second of the S5 world replaying `actions` with no sensing and no learner: the physics,
+    the reads of the true state and the task's tests (`SoccerEnv.step_world`), episodes restarting as they end."""
     env = scenarios.make_env(S5, seed=seed)
     env.reset(seed=seed)
-    actions = np.random.default_rng(seed).integers(0, env.action_space.n, steps).tolist()
-    world = env.world
     t = time.perf_counter()
     for a in actions:
-        world.step(a)
-    rate = steps / (time.perf_counter() - t)
+        if env.step_world(a)[3]:
+            env.reset()
+    rate = len(actions) / (time.perf_counter() - t)
     env.close()
     return rate
 
@@ -54,11 +57,13 @@ def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruc
     return auto_construction(recipe, env.variables, np.random.default_rng(seed))
 
 
-def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
-    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
+def explore(scenario: str, steps: int, seed: int, actions: list[int] | None = None) -> tuple[float, AutoConstruction]:
+    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does;
+    the env actions taken are appended to `actions` when it is given."""
     env = scenarios.make_env(scenario, seed=seed)
     builder = _builder(env, scenario, seed)
-    driver = EnvDriver(env, env.named, lambda commands: commands[WHEELS])
+    to_action = (lambda c: c[WHEELS]) if actions is None else (lambda c: _taken(actions, c[WHEELS]))
+    driver = EnvDriver(env, env.named, to_action)
     driver.reset(seed=seed)
     t = time.perf_counter()
     driver.learn(builder, steps)
@@ -67,9 +72,16 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
     return rate, builder
 
 
-def learning(steps: int, seed: int = 0) -> float:
-    """Control steps per second of the S5 world with sensing and the S3 learner on the goal's variables."""
-    return explore(S5, steps, seed)[0]
+def _taken(actions: list[int], a: int) -> int:
+    actions.append(a)
+    return a
+
+
+def learning(steps: int, seed: int = 0) -> tuple[float, list[int]]:
+    """Control steps per second of the S5 world with sensing and the S3 learner on the goal's variables, and the
+    actions it took (S3's exploration: random wheel commands, each held a while)."""
+    actions: list[int] = []
+    return explore(S5, steps, seed, actions)[0], actions
 
 
 def sensing_cost_us(samples: int = 5000, seed: int = 0) -> float:
@@ -137,8 +149,8 @@ def s3_stage_two_cores(steps: int = S3_STAGE_STEPS, seed: int = 0) -> dict[str, 
 
 def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any]:
     """Every figure, physics and learning measured back to back in this process."""
-    physics = physics_only(steps)
-    learn = learning(steps)
+    learn, actions = learning(steps)
+    physics = physics_only(actions)
     images, share = render_rate()
     out: dict[str, Any] = {
         "physics_only_steps_per_s": round(physics, 1),

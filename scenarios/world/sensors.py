@@ -19,23 +19,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from mlrl_core import Variable
+from scenarios.world import sensing
 from scenarios.world.ball import BallSpec
-from scenarios.world.cameras import (
-    BoxOccluder,
-    Occluder,
-    OmniCamera,
-    OmniSpec,
-    OmniTarget,
-    PerspectiveCamera,
-    PerspectiveSpec,
-    PerspectiveTarget,
-    SphereOccluder,
-)
+from scenarios.world.cameras import OmniCamera, OmniSpec, PerspectiveCamera, PerspectiveSpec
 from scenarios.world.field import FieldSpec
 from scenarios.world.kicker import KickerSpec
 from scenarios.world.opponent import OpponentSpec
 from scenarios.world.robot import RobotSpec
-from scenarios.world.sighted import Landmark, Mover, mover_target, omni_polar
 from scenarios.world.surfaces import Surfaces, box_surfaces, sphere_surfaces
 
 CAMERAS = ("persp", "omni")
@@ -90,22 +80,39 @@ class SensorRig:
         self.perspective = PerspectiveCamera(spec.perspective, robot.persp_camera)
         self.omni = OmniCamera(spec.omni)
         self.kicker: KickerSpec | None = robot.kicker
-        self._landmarks = [self._sight_goal(name, field, goal) for name, goal in goals.items()]
-        self._landmarks_omni = OmniTarget.stack([lm.omni for lm in self._landmarks])
-        """Every goal's omni samples in one target: one product per step sees them all."""
-        self._ball_spec = ball
-        self._ball = Mover("ball", self._ball_target(ball)) if ball is not None else None
-        self._opponent_size: tuple[float, float, float] | None = None
-        self._opponent = None
+        cam = self.perspective
+        names, frames = list(goals), [sensing.WORLD] * len(goals)
+        persp = [self._goal_samples(field, goal) for goal in goals.values()]
+        omni = [
+            OmniCamera.pack(box_surfaces(field.goal_parts(field.goal(g)), spec.omni_spacing)) for g in goals.values()
+        ]
+        opponent_box = None
+        if ball is not None:
+            names.append("ball")
+            frames.append(sensing.BALL)
+            persp.append(cam.pack(sphere_surfaces(ball.radius, (0.0, 0.0, ball.radius), spec.ball_points)))
         if opponent is not None:
             r = opponent.robot
-            self._opponent_size = (r.body_size[0], r.body_size[1], r.body_size[2])
             body = [p for p in r.parts()["base"] if p.name == "robot_body"][0]
             lifted = type(body)(body.name, "box", body.size, body.color, (0.0, 0.0, r.base_height))
-            self._opponent_height = r.base_height
-            self._opponent = Mover(
-                "opponent", mover_target(self.perspective, box_surfaces([lifted], spec.persp_spacing))
-            )
+            names.append("opponent")
+            frames.append(sensing.OPPONENT)
+            persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing)))
+            opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))
+        self._packed = (
+            np.ascontiguousarray(np.hstack(persp)),
+            _spans([p.shape[1] for p in persp]),
+            np.array(frames, dtype=np.int64),
+            np.array([_bounding_sphere(p[0:3]) for p in persp]),
+            np.ascontiguousarray(np.vstack(omni)) if omni else np.zeros((0, 3)),
+            _spans([len(o) for o in omni]),
+            sensing.rig(cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar),
+        )
+        """The kernel's fixed inputs, in the order of `sensing.observe`."""
+        self._clean = np.zeros((len(names), 2, 3))
+        """No noise and no dropout: the kernel's `noise` input when the sensors are perfect."""
+        self._clean[:, :, 2] = 1.0
+        self._n_sighted = (8 if spec.polar else 6) * len(names)
         self.noise_std = 0.0
         """Standard deviation of Gaussian noise on every seen centroid coordinate (image fractions)."""
         self.dropout = 0.0
@@ -113,10 +120,8 @@ class SensorRig:
         self._rng: np.random.Generator | None = None
         self.obs_variables: list[Variable] = []
         self.variables: list[Variable] = []
-        self._layout: list[tuple[int, int, int, str, str]] = []
-        self._polar_layout: list[tuple[int, int, int, str, str]] = []
-        self._flags: list[tuple[int, str]] = []
-        names = [lm.name for lm in self._landmarks] + [m.name for m in (self._ball, self._opponent) if m is not None]
+        self._named: list[tuple[str, int, int]] = []
+        """(name, index, index of its `_seen` flag or -1) of each sensor variable, in declaration order."""
         for name in names:
             self._declare_object(name)
         if self.kicker is not None:
@@ -139,7 +144,7 @@ class SensorRig:
             i = len(self.obs_variables)
             self.obs_variables += [xv, yv, sv]
             self.variables += [xv, yv]
-            self._layout.append((i, i + 1, i + 2, xv.name, yv.name))
+            self._named += [(xv.name, i, i + 2), (yv.name, i + 1, i + 2)]
         if self.spec.polar:
             rng = self.spec.omni.max_range
             dv = Variable(f"{name}_dist", 0.0, rng, f"ground distance (m) to the {name}, read from the omni image")
@@ -149,105 +154,41 @@ class SensorRig:
             i = len(self.obs_variables)
             self.obs_variables += [dv, bv]
             self.variables += [dv, bv]
-            seen = self._layout[-1][2]
-            self._polar_layout.append((i, i + 1, seen, dv.name, bv.name))
+            seen = self._named[-1][2]  # read from the omni image
+            self._named += [(dv.name, i, seen), (bv.name, i + 1, seen)]
 
     def _declare_flat(self, v: Variable) -> None:
-        self._flags.append((len(self.obs_variables), v.name))
+        self._named.append((v.name, len(self.obs_variables), -1))
         self.obs_variables.append(v)
         self.variables.append(v)
 
-    def _sight_goal(self, name: str, field: FieldSpec, goal_name: str) -> Landmark:
-        goal = field.goal(goal_name)
-        parts = field.goal_parts(goal)
-        persp = _facing_somewhere(box_surfaces(parts, self.spec.persp_spacing), field, self.perspective.mount[2])
-        return Landmark(
-            name,
-            self.perspective.prepare(persp),
-            self.omni.prepare(box_surfaces(parts, self.spec.omni_spacing)),
-        )
-
-    def _ball_target(self, ball: BallSpec) -> PerspectiveTarget:
-        surfaces = sphere_surfaces(ball.radius, (0.0, 0.0, ball.radius), self.spec.ball_points)
-        return mover_target(self.perspective, surfaces)
+    def _goal_samples(self, field: FieldSpec, goal_name: str) -> np.ndarray:
+        parts = field.goal_parts(field.goal(goal_name))
+        surfaces = box_surfaces(parts, self.spec.persp_spacing)
+        return self.perspective.pack(_facing_somewhere(surfaces, field, self.perspective.mount[2]))
 
     # -- reading --------------------------------------------------------------------------------------------
     def seed(self, rng: np.random.Generator) -> None:
         """The generator that draws sensor noise and dropout (the env passes one per episode seed)."""
         self._rng = rng
 
-    def persp_target(self, name: str) -> PerspectiveTarget:
-        """The perspective camera's packed surface samples of object `name` (for tests and tools)."""
-        for obj in [*self._landmarks, self._ball, self._opponent]:
-            if obj is not None and obj.name == name:
-                return obj.persp
-        raise KeyError(f"no object {name!r}; objects: {[o.name for o in self._landmarks]}")
-
     def observe(self, x: float, y: float, heading: float, placement: Placement = NO_PLACEMENT) -> np.ndarray:
         """The observation (float32, laid out as `obs_variables`) of a robot at (x, y, heading)."""
-        persp, omni = self.perspective, self.omni
-        ball, opp = placement.ball, placement.opponent
-        frame = persp.frame(x, y, heading)  # shared by every object's perspective image
-        ball_occ = opp_occ = None
-        if ball is not None or opp is not None:
-            ball_occ, opp_occ = self._occluders(frame, placement)
-        seen: list[tuple[float, float] | None] = []
-        both = [o for o in (ball_occ, opp_occ) if o is not None]
-        in_omni = omni.centroids(self._landmarks_omni, x, y, heading) if self._landmarks else []
-        for lm, o in zip(self._landmarks, in_omni, strict=True):
-            seen.append(lm.see_persp(persp, x, y, heading, both, frame))
-            seen.append(o)
-        if self._ball is not None:
-            if ball is None:
-                seen += [None, None]
-            else:
-                bpose = (ball[0], ball[1], 0.0)
-                seen.append(self._ball.see_persp(persp, x, y, heading, bpose, [opp_occ] if opp_occ else (), frame))
-                seen.append(Mover.see_omni(omni, x, y, heading, ball))
-        if self._opponent is not None:
-            if opp is None:
-                seen += [None, None]
-            else:
-                occ = [ball_occ] if ball_occ else ()
-                seen.append(self._opponent.see_persp(persp, x, y, heading, opp, occ, frame))
-                seen.append(Mover.see_omni(omni, x, y, heading, (opp[0], opp[1])))
+        nan = math.nan
+        bx, by = placement.ball if placement.ball is not None else (nan, nan)
+        ox, oy, oh = placement.opponent if placement.opponent is not None else (nan, nan, nan)
+        noise = self._clean
         if self._rng is not None and (self.noise_std > 0.0 or self.dropout > 0.0):
-            seen = self._degrade(seen)
-        vals: list[float] = []
-        polar = self.spec.polar
-        for k in range(0, len(seen), 2):
-            for c in (seen[k], seen[k + 1]):
-                if c is None:
-                    vals += (0.0, 0.0, 0.0)
-                else:
-                    # Rounding can leave a mean a hair outside [0, 1]; the Box must still hold it.
-                    vals += (min(1.0, max(0.0, c[0])), min(1.0, max(0.0, c[1])), 1.0)
-            if polar:
-                o = seen[k + 1]
-                vals += omni_polar(omni, o) if o is not None else (0.0, 0.0)
+            noise = noise.copy()
+            if self.noise_std > 0.0:
+                noise[:, :, :2] = self._rng.normal(0.0, self.noise_std, (len(noise), 2, 2))
+            if self.dropout > 0.0:
+                noise[:, :, 2] = self._rng.random((len(noise), 2)) >= self.dropout
+        obs = np.empty(len(self.obs_variables), dtype=np.float32)
+        sensing.observe(self._packed, x, y, heading, bx, by, ox, oy, oh, noise, obs)
         if self.kicker is not None:
-            vals += self._kicker_state(x, y, heading, placement)
-        return np.array(vals, dtype=np.float32)
-
-    def _occluders(
-        self, frame: tuple[np.ndarray, np.ndarray], placement: Placement
-    ) -> tuple[Occluder | None, Occluder | None]:
-        """The ball and the opponent as occluders in the perspective camera's `frame`, when they stand in front."""
-        eye, rot = frame
-        ball_occ = opp_occ = None
-        if placement.ball is not None and self._ball_spec is not None:
-            r = self._ball_spec.radius
-            c = rot @ (np.array((placement.ball[0], placement.ball[1], r)) - eye)
-            if c[2] > -r:
-                ball_occ = SphereOccluder(c, r)
-        if placement.opponent is not None and self._opponent_size is not None:
-            ox, oy, oh = placement.opponent
-            c = rot @ (np.array((ox, oy, self._opponent_height)) - eye)
-            if c[2] > -0.3:
-                co, so = math.cos(oh), math.sin(oh)
-                axes = np.array(((co, so, 0.0), (-so, co, 0.0), (0.0, 0.0, 1.0))) @ rot.T
-                opp_occ = BoxOccluder(c, axes, np.asarray(self._opponent_size) / 2)
-        return ball_occ, opp_occ
+            obs[self._n_sighted :] = self._kicker_state(x, y, heading, placement)
+        return obs
 
     def _kicker_state(self, x: float, y: float, heading: float, placement: Placement) -> list[float]:
         assert self.kicker is not None
@@ -259,40 +200,23 @@ class SensorRig:
             held = float(self.kicker.ball_in_pocket(c * dx + s * dy, -s * dx + c * dy))
         return [angle, held]
 
-    def _degrade(self, seen: list[tuple[float, float] | None]) -> list[tuple[float, float] | None]:
-        """Noise and dropout on the centroids, drawn from the rig's own generator."""
-        assert self._rng is not None
-        out: list[tuple[float, float] | None] = []
-        for c in seen:
-            if c is None or (self.dropout > 0.0 and self._rng.random() < self.dropout):
-                out.append(None)
-            elif self.noise_std > 0.0:
-                n = self._rng.normal(0.0, self.noise_std, 2)
-                out.append((c[0] + float(n[0]), c[1] + float(n[1])))
-            else:
-                out.append(c)
-        return out
-
     def named(self, obs: np.ndarray) -> dict[str, float]:
         """The sensor variables of `obs` by name, NaN where the object is not seen."""
         vals = obs.tolist()
-        out: dict[str, float] = {}
-        for xi, yi, si, xn, yn in self._layout:
-            if vals[si] > 0.5:
-                out[xn] = vals[xi]
-                out[yn] = vals[yi]
-            else:
-                out[xn] = math.nan
-                out[yn] = math.nan
-        for di, bi, si, dn, bn in self._polar_layout:
-            seen = vals[si] > 0.5
-            out[dn] = vals[di] if seen else math.nan
-            out[bn] = vals[bi] if seen else math.nan
-        for i, name in self._flags:
-            out[name] = vals[i]
-        if self._polar_layout or self._flags:
-            out = {v.name: out[v.name] for v in self.variables}  # declaration order
-        return out
+        return {name: vals[i] if s < 0 or vals[s] > 0.5 else math.nan for name, i, s in self._named}
+
+
+def _bounding_sphere(points: np.ndarray) -> tuple[float, float, float, float]:
+    """A sphere (x, y, z, radius) round the columns of `points` (3, N): centred on their mean."""
+    centre = points.mean(axis=1)
+    radius = float(np.sqrt(((points - centre[:, None]) ** 2).sum(axis=0)).max()) * (1 + 1e-9) + 1e-9
+    return (*(float(c) for c in centre), radius)
+
+
+def _spans(lengths: list[int]) -> np.ndarray:
+    """[start, stop) of consecutive blocks of these lengths, as the kernel's (K, 2) int64 array."""
+    stops = np.cumsum(lengths, dtype=np.int64)
+    return np.ascontiguousarray(np.column_stack([stops - np.asarray(lengths, dtype=np.int64), stops]).reshape(-1, 2))
 
 
 def _facing_somewhere(surfaces: Surfaces, field: FieldSpec, height: float) -> Surfaces:

@@ -7,8 +7,11 @@ import math
 import numpy as np
 import pytest
 
+import scenarios
 from scenarios.env import SoccerEnv
-from scenarios.world.cameras import OmniCamera, OmniSpec
+from scenarios.world.cameras import OmniCamera, OmniSpec, PerspectiveCamera
+from scenarios.world.sensors import Placement
+from scenarios.world.surfaces import box_surfaces
 
 
 def _named(env: SoccerEnv, x: float, y: float, heading: float) -> dict[str, float]:
@@ -78,13 +81,56 @@ def test_perspective_loses_a_goal_outside_its_field_of_view(env: SoccerEnv) -> N
     assert env.observation_at(-1.0, 0.0, math.radians(70))[2] == 0.0
 
 
-def test_quick_out_of_view_reject_changes_nothing(env: SoccerEnv) -> None:
-    cam, target = env.sensors.perspective, env.sensors.persp_target("goal")
+def _oracle_persp(cam: PerspectiveCamera, samples: np.ndarray, x: float, y: float, h: float, ball=None):  # type: ignore[no-untyped-def]
+    """The perspective model written out over every sample with numpy: no quick rejects, ball as a sphere."""
+    eye, rot = cam.frame(x, y, h)
+    p, n, area = samples[0:3], samples[3:6], samples[7]
+    c = rot @ (p - eye[:, None])
+    facing = n.T @ eye - samples[6]
+    z = c[2]
+    inv = 1.0 / np.maximum(z, cam.spec.near)
+    u, v = c[0] * inv, c[1] * inv
+    keep = (facing > 0) & (z > cam.spec.near) & (np.abs(u) <= cam.u_max) & (np.abs(v) <= cam.v_max)
+    if ball is not None:
+        centre, r = rot @ (np.array([ball[0], ball[1], ball[2]]) - eye), ball[2]
+        pc, pp = centre @ c, (c * c).sum(axis=0)
+        keep &= ~((pc > 0) & (pc < pp) & (centre @ centre * pp - pc * pc < r * r * pp))
+    w = area * facing * inv**3 * keep
+    if w.sum() < cam.min_area:
+        return None
+    return (0.5 + cam.kx * (w @ u) / w.sum(), 0.5 + cam.ky * (w @ v) / w.sum())
+
+
+@pytest.mark.parametrize("variant", ["navigation", "shooting"])
+def test_compiled_sensing_matches_the_model_written_out(variant: str) -> None:
+    """The kernel skips objects wholly out of view and occluders that cannot hide them; an oracle over every
+    sample, with the ball where it stands, must read the same goal centroid (to float32)."""
+    env = scenarios.make_env(variant, seed=0)
+    env.reset(seed=0)
+    field, cam = env.world.spec.field, env.sensors.perspective
+    spacing = env.sensors.spec.persp_spacing
+    samples = cam.pack(box_surfaces(field.goal_parts(field.goal("blue")), spacing))
+    ball = env.world.spec.ball
     rng = np.random.default_rng(3)
-    seen = 0
-    for _ in range(3000):
+    seen = hidden = 0
+    for _ in range(1500):
         x, y, h = rng.uniform(-3.0, 3.3), rng.uniform(-2.0, 2.0), rng.uniform(-4.0, 4.0)
-        full = cam.project(target, x, y, h)
-        assert cam.centroid(target, x, y, h) == full
-        seen += full is not None
-    assert 500 < seen < 2500  # both branches were exercised
+        placement = None
+        if ball is not None:  # half the time on the line to the goal, where it can hide part of it
+            t = rng.uniform(0.2, 0.9)
+            bx, by = (x + t * (2.8 - x), y - t * y) if rng.random() < 0.5 else (rng.uniform(-2.8, 2.8), 0.0)
+            placement = Placement((float(bx), float(by)))
+        obs = env.sensors.observe(x, y, h, placement) if placement else env.sensors.observe(x, y, h)
+        want = _oracle_persp(cam, samples, x, y, h, (*placement.ball, ball.radius) if placement else None)
+        if want is None:
+            assert obs[2] == 0.0
+            continue
+        assert obs[2] == 1.0
+        assert obs[0] == pytest.approx(min(1.0, max(0.0, want[0])), abs=1e-6)
+        assert obs[1] == pytest.approx(min(1.0, max(0.0, want[1])), abs=1e-6)
+        seen += 1
+        if placement and _oracle_persp(cam, samples, x, y, h) != want:
+            hidden += 1
+    env.close()
+    assert 300 < seen < 1300  # both branches were exercised
+    assert ball is None or hidden > 20  # and the ball hid part of the goal often enough to matter

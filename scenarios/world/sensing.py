@@ -1,0 +1,360 @@
+"""The logical sensors' inner loop: every object's centroid in both images, compiled with numba [ours, DESIGN §4].
+
+`SensorRig.observe` runs once per control step, about 200,000 times per experiment, over about 1,300 surface
+samples. As numpy it cost about 60 us per step, mostly in the overhead of some forty small array operations; one
+compiled pass over the samples costs a few microseconds, so the learning loop runs at nearly the speed of the
+physics (`mlrl-lab bench`).
+
+The model is the one `cameras.py` describes:
+- Perspective: each surface sample counts with its area in the image, f^2 * A * n.(e - p) / Z^3; samples on faces
+  turned away, behind the near plane, outside the image, or behind the ball or the opponent count zero. A region
+  under `min_area` of the image is not seen.
+- Omni: the mirror maps ground distance rho to image radius 0.5 * rho / (rho + rho_half) up to a range limit; a
+  goal is seen by its samples, the ball and the opponent by their centres.
+
+Packed inputs (built once by `SensorRig`):
+- `persp`: (8, N) columns [p, n, n.p, f^2 A] of every object's samples (`PerspectiveCamera.pack`), each object
+  a span of `spans`; `frames` says whose frame an object's samples are in: `WORLD` (a goal), `BALL` or `OPPONENT`
+  (in the mover's own frame); `bounds` (K, 4) is a sphere (centre, radius) round each object's samples.
+- `omni`: (M, 3) the goals' ground points and areas (`OmniCamera.pack`), with `omni_spans`.
+- `rig`: the float parameters, indexed by the constants below (`rig()` fills them).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from scenarios.world.cameras import OmniSpec, PerspectiveCamera
+
+WORLD, BALL, OPPONENT = 0, 1, 2
+"""Frames of an object's perspective samples."""
+
+(
+    MOUNT_F,
+    MOUNT_L,
+    MOUNT_Z,
+    SIN_PITCH,
+    COS_PITCH,
+    KX,
+    KY,
+    NEAR,
+    U_MAX,
+    V_MAX,
+    MIN_AREA,
+    RHO_HALF,
+    MAX_RANGE,
+    BALL_RADIUS,
+    OPP_Z,
+    OPP_HX,
+    OPP_HY,
+    OPP_HZ,
+    POLAR,
+    N_RIG,
+) = range(20)
+"""Indices into the `rig` parameter vector."""
+
+
+def rig(
+    camera: PerspectiveCamera,
+    mirror: OmniSpec,
+    ball_radius: float,
+    opponent_box: tuple[float, float, float, float] | None,
+    polar: bool,
+) -> np.ndarray:
+    """The kernel's parameter vector: the cameras' constants, the ball's radius, the opponent's body box (centre
+    height, half extents) as an occluder, and whether each object's omni distance and bearing are read (`POLAR`)."""
+    out = np.zeros(N_RIG)
+    out[[MOUNT_F, MOUNT_L, MOUNT_Z]] = camera.mount
+    out[[SIN_PITCH, COS_PITCH, KX, KY]] = (camera.sin_pitch, camera.cos_pitch, camera.kx, camera.ky)
+    out[[NEAR, U_MAX, V_MAX, MIN_AREA]] = (camera.spec.near, camera.u_max, camera.v_max, camera.min_area)
+    out[[RHO_HALF, MAX_RANGE]] = (mirror.half_radius_distance, mirror.max_range)
+    out[BALL_RADIUS] = ball_radius
+    out[POLAR] = float(polar)
+    if opponent_box is not None:
+        out[[OPP_Z, OPP_HX, OPP_HY, OPP_HZ]] = opponent_box
+    return out
+
+
+@njit(cache=True)
+def _sphere_hides(px: float, py: float, pz: float, c: np.ndarray, r2: float) -> bool:
+    """Whether the ray from the eye to camera-frame point p passes through the sphere (centre c) before p."""
+    pc = c[0] * px + c[1] * py + c[2] * pz
+    pp = px * px + py * py + pz * pz
+    cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+    return pc > 0.0 and pc < pp and cc * pp - pc * pc < r2 * pp
+
+
+@njit(cache=True)
+def _box_hides(px: float, py: float, pz: float, axes: np.ndarray, along: np.ndarray, half: np.ndarray) -> bool:
+    """Whether the segment t * p, t in [0, 0.999), meets the oriented box (unit `axes` as rows in the camera frame,
+    its centre's coordinate `along` each axis, half extents `half`): the slab test."""
+    lo, hi = -math.inf, math.inf
+    for k in range(3):
+        d = axes[k, 0] * px + axes[k, 1] * py + axes[k, 2] * pz
+        a, b = along[k] - half[k], along[k] + half[k]
+        if d == 0.0:
+            if a > 0.0 or b < 0.0:
+                return False  # parallel to the slab and outside it
+            continue
+        t1, t2 = a / d, b / d
+        lo = max(lo, min(t1, t2))
+        hi = min(hi, max(t1, t2))
+    return lo < hi and hi > 0.0 and lo < 0.999
+
+
+@njit(cache=True)
+def _persp_centroid(
+    persp: np.ndarray,
+    start: int,
+    stop: int,
+    rot: np.ndarray,
+    eye: np.ndarray,
+    rig: np.ndarray,
+    sphere: np.ndarray,
+    r2: float,
+    box_axes: np.ndarray,
+    box_along: np.ndarray,
+    box_half: np.ndarray,
+    occluders: int,
+    bound: np.ndarray,
+    out: np.ndarray,
+) -> bool:
+    """Centroid of samples [start, stop) seen from `eye` with rows of `rot` (right, down, forward), both in the
+    samples' frame, into out[0:2]; False when the region is too small. `occluders` bit 1: the sphere, bit 2: the
+    box (both in camera coordinates). `bound` (x, y, z, radius) holds every sample: when it lies wholly outside the
+    view, no sample can count and none is looked at (most steps of a random walk, for a goal)."""
+    near, u_max, v_max = rig[NEAR], rig[U_MAX], rig[V_MAX]
+    bx, by, bz = bound[0] - eye[0], bound[1] - eye[1], bound[2] - eye[2]
+    z = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
+    radius = bound[3]
+    if z + radius <= near:
+        return False
+    cx = abs(rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz)
+    cy = abs(rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz)
+    # Distance beyond a side plane of the view (through the eye, normal (1, 0, -u_max) / norm).
+    if cx - u_max * z > radius * math.sqrt(1.0 + u_max * u_max) or cy - v_max * z > radius * math.sqrt(
+        1.0 + v_max * v_max
+    ):
+        return False
+    tw = tu = tv = 0.0
+    for i in range(start, stop):
+        facing = persp[3, i] * eye[0] + persp[4, i] * eye[1] + persp[5, i] * eye[2] - persp[6, i]
+        if facing <= 0.0:
+            continue
+        dx, dy, dz = persp[0, i] - eye[0], persp[1, i] - eye[1], persp[2, i] - eye[2]
+        z = rot[2, 0] * dx + rot[2, 1] * dy + rot[2, 2] * dz
+        if z <= near:
+            continue
+        inv = 1.0 / z
+        cx = rot[0, 0] * dx + rot[0, 1] * dy + rot[0, 2] * dz
+        u = cx * inv
+        if abs(u) > u_max:
+            continue
+        cy = rot[1, 0] * dx + rot[1, 1] * dy + rot[1, 2] * dz
+        v = cy * inv
+        if abs(v) > v_max:
+            continue
+        if occluders & 1 and _sphere_hides(cx, cy, z, sphere, r2):
+            continue
+        if occluders & 2 and _box_hides(cx, cy, z, box_axes, box_along, box_half):
+            continue
+        w = persp[7, i] * facing * (inv * inv * inv)  # row 7 holds each sample's area, scaled to image fractions
+        tw += w
+        tu += w * u
+        tv += w * v
+    if tw < rig[MIN_AREA]:
+        return False
+    out[0] = 0.5 + rig[KX] * tu / tw
+    out[1] = 0.5 + rig[KY] * tv / tw
+    return True
+
+
+@njit(cache=True)
+def _omni_goal(
+    omni: np.ndarray, start: int, stop: int, x: float, y: float, ch: float, sh: float, rig: np.ndarray, out: np.ndarray
+) -> bool:
+    """Area-weighted omni centroid of a goal's ground samples [start, stop) (row 2: area) within range."""
+    total = fw = lw = 0.0
+    for i in range(start, stop):
+        dx, dy = omni[i, 0] - x, omni[i, 1] - y
+        f = ch * dx + sh * dy
+        le = -sh * dx + ch * dy
+        rho = math.sqrt(f * f + le * le)
+        if rho > rig[MAX_RANGE]:
+            continue
+        a = omni[i, 2]
+        k = a * 0.5 / (rho + rig[RHO_HALF])
+        total += a
+        fw += k * f
+        lw += k * le
+    if total <= 0.0:
+        return False
+    out[0] = 0.5 - lw / total  # the robot's left is left in the image, forward is up
+    out[1] = 0.5 - fw / total
+    return True
+
+
+@njit(cache=True)
+def _omni_point(
+    px: float, py: float, x: float, y: float, ch: float, sh: float, rig: np.ndarray, out: np.ndarray
+) -> bool:
+    """Omni image position of a ground point (the ball's or the opponent's centre)."""
+    dx, dy = px - x, py - y
+    rho = math.sqrt(dx * dx + dy * dy)
+    if rho > rig[MAX_RANGE]:
+        return False
+    k = 0.5 / (rho + rig[RHO_HALF])
+    out[0] = 0.5 - k * (-sh * dx + ch * dy)
+    out[1] = 0.5 - k * (ch * dx + sh * dy)
+    return True
+
+
+@njit(cache=True)
+def _into_frame(
+    eye: np.ndarray, rot: np.ndarray, px: float, py: float, yaw: float, eye_l: np.ndarray, rot_l: np.ndarray
+) -> None:
+    """The camera's eye and rotation expressed in the frame of a body at (px, py) turned by `yaw`."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx, dy = eye[0] - px, eye[1] - py
+    eye_l[0], eye_l[1], eye_l[2] = c * dx + s * dy, -s * dx + c * dy, eye[2]
+    for r in range(3):
+        rot_l[r, 0] = rot[r, 0] * c + rot[r, 1] * s
+        rot_l[r, 1] = -rot[r, 0] * s + rot[r, 1] * c
+        rot_l[r, 2] = rot[r, 2]
+
+
+@njit(cache=True)
+def _write(obs: np.ndarray, at: int, cell: np.ndarray, seen: bool) -> None:
+    """[x, y, seen] at obs[at:at + 3]; unseen reads 0, 0, 0 and a seen mean is kept inside [0, 1]."""
+    if seen:
+        obs[at] = min(1.0, max(0.0, cell[0]))
+        obs[at + 1] = min(1.0, max(0.0, cell[1]))
+        obs[at + 2] = 1.0
+    else:
+        obs[at] = obs[at + 1] = obs[at + 2] = 0.0
+
+
+@njit(cache=True)
+def _polar(cell: np.ndarray, rig: np.ndarray, obs: np.ndarray, at: int, seen: bool) -> None:
+    """Ground distance (m) and bearing (rad, left > 0) read back from an omni centroid, the inverse of the mirror."""
+    if not seen:
+        obs[at] = obs[at + 1] = 0.0
+        return
+    dx, dy = cell[0] - 0.5, cell[1] - 0.5
+    rr = min(math.sqrt(dx * dx + dy * dy), 0.4999)
+    obs[at] = min(rig[RHO_HALF] * rr / (0.5 - rr), rig[MAX_RANGE])
+    obs[at + 1] = math.atan2(-dx, -dy)
+
+
+@njit(cache=True)
+def observe(
+    packed: tuple,
+    x: float,
+    y: float,
+    heading: float,
+    ball_x: float,
+    ball_y: float,
+    opp_x: float,
+    opp_y: float,
+    opp_yaw: float,
+    noise: np.ndarray,
+    obs: np.ndarray,
+) -> None:
+    """Every object's centroids into `obs`, per object [persp x, y, seen, omni x, y, seen] and, when the rig is
+    `POLAR`, [omni distance, bearing].
+
+    `packed` is (persp, spans, frames, bounds, omni, omni_spans, rig), one argument because numba unboxes each
+    array argument apart, at a cost that grows with their number. The robot's pose, the ball's place and the
+    opponent's pose follow; a NaN ball or opponent is not in play: not seen, and hiding nothing. Goals come first
+    (one per row of `omni_spans`), then the objects `frames` marks BALL and OPPONENT. `noise` (K, 2, 3) per object
+    and camera: (dx, dy) added to a seen centroid, and 0 in the last entry drops it (sensor dropout).
+    """
+    persp, spans, frames, bounds, omni, omni_spans, rig = packed
+    polar = rig[POLAR] > 0.0
+    ch, sh = math.cos(heading), math.sin(heading)
+    sp, cp = rig[SIN_PITCH], rig[COS_PITCH]
+    eye = np.empty(3)
+    eye[0] = x + rig[MOUNT_F] * ch - rig[MOUNT_L] * sh
+    eye[1] = y + rig[MOUNT_F] * sh + rig[MOUNT_L] * ch
+    eye[2] = rig[MOUNT_Z]
+    rot = np.empty((3, 3))
+    rot[0, 0], rot[0, 1], rot[0, 2] = sh, -ch, 0.0
+    rot[1, 0], rot[1, 1], rot[1, 2] = -sp * ch, -sp * sh, -cp
+    rot[2, 0], rot[2, 1], rot[2, 2] = cp * ch, cp * sh, -sp
+    has_ball, has_opp = not math.isnan(ball_x), not math.isnan(opp_x)
+    # The occluders in camera coordinates, when they stand in front of the camera.
+    r = rig[BALL_RADIUS]
+    sphere = np.zeros(3)
+    ball_occ = False
+    if has_ball:
+        bx, by, bz = ball_x - eye[0], ball_y - eye[1], r - eye[2]
+        for k in range(3):
+            sphere[k] = rot[k, 0] * bx + rot[k, 1] * by + rot[k, 2] * bz
+        ball_occ = sphere[2] > -r
+    box_axes = np.zeros((3, 3))
+    box_along = np.zeros(3)
+    box_half = np.array((rig[OPP_HX], rig[OPP_HY], rig[OPP_HZ]))
+    opp_occ = False
+    if has_opp:
+        ox, oy, oz = opp_x - eye[0], opp_y - eye[1], rig[OPP_Z] - eye[2]
+        centre = np.empty(3)
+        for k in range(3):
+            centre[k] = rot[k, 0] * ox + rot[k, 1] * oy + rot[k, 2] * oz
+        opp_occ = centre[2] > -0.3
+        co, so = math.cos(opp_yaw), math.sin(opp_yaw)
+        world_axes = np.array(((co, so, 0.0), (-so, co, 0.0), (0.0, 0.0, 1.0)))
+        for a in range(3):
+            for k in range(3):
+                box_axes[a, k] = (
+                    rot[k, 0] * world_axes[a, 0] + rot[k, 1] * world_axes[a, 1] + rot[k, 2] * world_axes[a, 2]
+                )
+            box_along[a] = box_axes[a, 0] * centre[0] + box_axes[a, 1] * centre[1] + box_axes[a, 2] * centre[2]
+    eye_l = np.empty(3)
+    rot_l = np.empty((3, 3))
+    cell = np.empty(2)
+    n_goals = omni_spans.shape[0]
+    stride = 8 if polar else 6
+    r2 = r * r
+    for j in range(spans.shape[0]):
+        frame = frames[j]
+        a, b = spans[j, 0], spans[j, 1]
+        seen = False
+        if frame == WORLD:
+            occ = (1 if ball_occ else 0) | (2 if opp_occ else 0)
+            seen = _persp_centroid(
+                persp, a, b, rot, eye, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
+            )
+        elif frame == BALL and has_ball:
+            _into_frame(eye, rot, ball_x, ball_y, 0.0, eye_l, rot_l)
+            occ = 2 if opp_occ else 0
+            seen = _persp_centroid(
+                persp, a, b, rot_l, eye_l, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
+            )
+        elif frame == OPPONENT and has_opp:
+            _into_frame(eye, rot, opp_x, opp_y, opp_yaw, eye_l, rot_l)
+            occ = 1 if ball_occ else 0
+            seen = _persp_centroid(
+                persp, a, b, rot_l, eye_l, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
+            )
+        seen = seen and noise[j, 0, 2] > 0.0
+        if seen:
+            cell[0] += noise[j, 0, 0]
+            cell[1] += noise[j, 0, 1]
+        at = j * stride
+        _write(obs, at, cell, seen)
+        if j < n_goals:
+            seen = _omni_goal(omni, omni_spans[j, 0], omni_spans[j, 1], x, y, ch, sh, rig, cell)
+        elif frame == BALL:
+            seen = has_ball and _omni_point(ball_x, ball_y, x, y, ch, sh, rig, cell)
+        else:
+            seen = has_opp and _omni_point(opp_x, opp_y, x, y, ch, sh, rig, cell)
+        seen = seen and noise[j, 1, 2] > 0.0
+        if seen:
+            cell[0] += noise[j, 1, 0]
+            cell[1] += noise[j, 1, 1]
+        _write(obs, at + 3, cell, seen)
+        if polar:
+            _polar(cell, rig, obs, at + 6, seen)
