@@ -2,7 +2,8 @@
 
 The bottom layer's state is the cell of a 9×9 grid over an object's image centroid (S3). Drawing that grid and
 the centroid the logical sensor reports onto the rendered picture lets a student see which state the robot is in
-and check that the analytic sensor agrees with the picture.
+and check that the analytic sensor agrees with the picture. Both cameras take the same overlay: the omni image
+is polar, but the learner's grid is square over its [0, 1]^2 image coordinates, so a square grid is what it sees.
 """
 
 from __future__ import annotations
@@ -16,31 +17,34 @@ GRID_ALPHA = 0.35
 MARK_RGB = (255, 64, 160)  # magenta: absent from the field, goals, ball and carpet
 
 
-def persp_centroids(observation: Mapping[str, float | None]) -> list[tuple[str, float, float]]:
-    """(object, x, y) for every object the perspective camera sees now, from `<obj>_persp_x/_y` readings."""
+def centroids(observation: Mapping[str, float | None], camera: str) -> list[tuple[str, float, float]]:
+    """(object, x, y) for every object `camera` ("persp" or "omni") sees now, from `<obj>_<camera>_x/_y` readings."""
+    x_tag, y_tag = f"_{camera}_x", f"_{camera}_y"
     out = []
     for key, x in observation.items():
-        if not key.endswith("_persp_x"):
+        if not key.endswith(x_tag):
             continue
-        name = key[: -len("_persp_x")]
-        y = observation.get(f"{name}_persp_y")
+        name = key[: -len(x_tag)]
+        y = observation.get(name + y_tag)
         if x is not None and y is not None and x == x and y == y:
             out.append((name, float(x), float(y)))
     return out
 
 
-def draw_overlay(image: np.ndarray, bins: int, centroids: Sequence[tuple[str, float, float]]) -> np.ndarray:
-    """A copy of `image` (H×W×3 uint8) with a `bins`×`bins` grid blended in and a cross at each centroid."""
+def draw_overlay(image: np.ndarray, bins: int | None, marks: Sequence[tuple[str, float, float]]) -> np.ndarray:
+    """A copy of `image` (H×W×3 uint8) with a `bins`×`bins` grid blended in (None: no grid) and a cross at each
+    centroid of `marks`, whose (x, y) in [0, 1]^2 run right and down the image."""
     out = image.astype(np.float32, copy=True)
     height, width = out.shape[:2]
-    for i in range(1, bins):
-        col = round(i * width / bins)
-        row = round(i * height / bins)
+    n = bins or 0
+    for i in range(1, n):
+        col = round(i * width / n)
+        row = round(i * height / n)
         out[:, col] = (1 - GRID_ALPHA) * out[:, col] + GRID_ALPHA * GRID_RGB
         out[row, :] = (1 - GRID_ALPHA) * out[row, :] + GRID_ALPHA * GRID_RGB
     result = out.astype(np.uint8)
     arm = max(4, width // 40)
-    for _, x, y in centroids:
+    for _, x, y in marks:
         cx = min(max(round(x * (width - 1)), 0), width - 1)
         cy = min(max(round(y * (height - 1)), 0), height - 1)
         result[cy, max(0, cx - arm) : cx + arm + 1] = MARK_RGB

@@ -1,4 +1,4 @@
-"""The lab's 3D viewer: a viser server that shows the field, the robot, its camera and the hierarchy's state.
+"""The lab's 3D viewer: a viser server that shows the field, the robot, its cameras and the hierarchy's state.
 
 The viewer only pushes state to viser handles; it never decides. The Lab calls `update(snapshot)` for every
 worker snapshot and `set_structure` when the hierarchy grows. A pacing thread pushes the newest snapshot at most
@@ -115,11 +115,9 @@ class Viewer:
         self._wake.set()
 
     def set_image(self, name: str, img: np.ndarray) -> None:
-        """Show a camera image (uint8 H×W×3); `name` is the camera, e.g. "perspective"."""
-        if name != "perspective":
+        """Show a camera image (uint8 H×W×3); `name` is the camera, "perspective" or "omni"."""
+        if not self._panels.show_image(name, img):
             log.debug("viewer: no panel for camera %r", name)
-            return
-        self._panels.show_image(img)
 
     def on_command(self, callback: CommandHandler) -> None:
         """Call `callback(("learning", "start"|"pause"|"resume"))` or `(("task", name))` when a button is pressed."""

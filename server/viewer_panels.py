@@ -1,4 +1,4 @@
-"""The viewer's GUI panel: learning progress, controls, the robot's camera, activation bars and the layer graph.
+"""The viewer's GUI panel: learning progress, controls, the robot's cameras, activation bars and the layer graph.
 
 Widgets only show what the latest snapshot says and forward button presses as commands; which command is legal
 is the Lab's business. Each setter skips unchanged values because every assignment is a websocket message.
@@ -19,7 +19,9 @@ from server.viewer_graph import activation_bars_html, layer_graph_html
 Command = tuple[str, str]
 CommandHandler = Callable[[Command], None]
 
-CAMERA_SHAPE = (240, 320, 3)
+CAMERA_SHAPES = {"perspective": (240, 320, 3), "omni": (240, 240, 3)}
+"""Each camera image the panel shows, to the size of its placeholder (the rendered size)."""
+_CAMERA_TITLES = {"perspective": "Robot's perspective camera", "omni": "Robot's omni camera"}
 
 # The learning button's label and the command it sends, by phase. The names are the REST learning commands.
 _LEARNING_BUTTON = {
@@ -83,11 +85,14 @@ class ViewerPanels:
                 hint="Run the chosen task once, in real time",
             )
             self.message = gui.add_html("")
-        with gui.add_folder("Robot's perspective camera", order=1):
-            self.camera = gui.add_image(np.zeros(CAMERA_SHAPE, dtype=np.uint8), format="jpeg", jpeg_quality=80)
-        with gui.add_folder("Goal state activation", order=2):
+        self.cameras: dict[str, viser.GuiImageHandle] = {}
+        for order, (name, shape) in enumerate(CAMERA_SHAPES.items(), start=1):
+            with gui.add_folder(_CAMERA_TITLES[name], order=order):
+                placeholder = np.zeros(shape, dtype=np.uint8)
+                self.cameras[name] = gui.add_image(placeholder, format="jpeg", jpeg_quality=80)
+        with gui.add_folder("Goal state activation", order=3):
             self.bars = gui.add_html(activation_bars_html(None, None))
-        with gui.add_folder("Layer graph", order=3):
+        with gui.add_folder("Layer graph", order=4):
             self.graph = gui.add_html(layer_graph_html(None, None))
 
         self.learning_button.on_click(lambda _: self._press(("learning", self._learning_command)))
@@ -151,6 +156,10 @@ class ViewerPanels:
         self._set(self.bars, "content", activation_bars_html(structure, activations))
         self._set(self.graph, "content", layer_graph_html(structure, activations))
 
-    def show_image(self, image: np.ndarray) -> None:
-        """Replace the camera picture (never skipped: a new frame is always news)."""
-        self.camera.image = image
+    def show_image(self, camera: str, image: np.ndarray) -> bool:
+        """Replace `camera`'s picture (never skipped: a new frame is always news); False if it has no panel."""
+        handle = self.cameras.get(camera)
+        if handle is None:
+            return False
+        handle.image = image
+        return True
