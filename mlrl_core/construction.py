@@ -124,7 +124,8 @@ class AutoConstruction:
         self.controller = Controller(self.hierarchy, self.config.timeouts(), self.rng)
         self.level = 1
         self.steps_done = 0
-        self._level_steps = 0
+        self._level_left = self.config.budget(1)
+        """Exploration steps left at this level."""
         self._steps_total = sum(self.config.budget(k) for k in range(1, len(self.config.steps) + 1))
         self.done = False
         self._explore()
@@ -139,8 +140,8 @@ class AutoConstruction:
             raise RuntimeError("the learning stage is over; run tasks on the hierarchy instead")
         a = self.controller.act(obs)
         self.steps_done += 1
-        self._level_steps += 1
-        if self._level_steps >= self.config.budget(self.level):
+        self._level_left -= 1
+        if self._level_left <= 0:
             self._finish_level()
         return a
 
@@ -175,7 +176,7 @@ class AutoConstruction:
             return
         self.hierarchy.stack(self.config.gamma, self.config.learner)
         self.level += 1
-        self._level_steps = 0
+        self._level_left = self.config.budget(self.level)
         if self.level > len(self.config.steps):
             self._steps_total += self.config.budget(self.level)
         self.growth_log.append(f"layer {self.hierarchy.top.id} stacked on the winner of {layer.id}'s {n} modules")

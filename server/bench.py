@@ -5,7 +5,7 @@
   commands, each held a while, as S3's exploration does.
 - `physics_only_steps_per_s`: the same world replaying those same actions with no sensing and no learner
   (`SoccerEnv.step_world`: physics, the true state, the task's tests). One trajectory for both, so the two differ
-  by exactly the sensors and the learner.
+  by exactly the sensors and the learner; they run in alternating chunks (`pipeline`).
 - `pipeline_ratio`: the first over the second.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 import scenarios
-from mlrl_core import AutoConstruction, TransitionModel, assign_modules, auto_construction
+from mlrl_core import AutoConstruction, Commands, TransitionModel, assign_modules, auto_construction
 from mlrl_core.adapter import EnvDriver
 from scenarios.recipe import hierarchy_recipe, wheel_actions
 from server import bench_core
@@ -36,20 +36,6 @@ NEVER = 10**9  # a level budget that is never spent, so only exploration is meas
 WHEELS = wheel_actions().actuator
 
 
-def physics_only(actions: list[int], seed: int = 0) -> float:
-    """Control steps per second of the S5 world replaying `actions` with no sensing and no learner: the physics,
-    the reads of the true state and the task's tests (`SoccerEnv.step_world`), episodes restarting as they end."""
-    env = scenarios.make_env(S5, seed=seed)
-    env.reset(seed=seed)
-    t = time.perf_counter()
-    for a in actions:
-        if env.step_world(a)[3]:
-            env.reset()
-    rate = len(actions) / (time.perf_counter() - t)
-    env.close()
-    return rate
-
-
 def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruction:
     s = scenarios.load_scenario(scenario)
     recipe = hierarchy_recipe(s)
@@ -57,13 +43,11 @@ def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruc
     return auto_construction(recipe, env.variables, np.random.default_rng(seed))
 
 
-def explore(scenario: str, steps: int, seed: int, actions: list[int] | None = None) -> tuple[float, AutoConstruction]:
-    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does;
-    the env actions taken are appended to `actions` when it is given."""
+def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
+    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
     env = scenarios.make_env(scenario, seed=seed)
     builder = _builder(env, scenario, seed)
-    to_action = (lambda c: c[WHEELS]) if actions is None else (lambda c: _taken(actions, c[WHEELS]))
-    driver = EnvDriver(env, env.named, to_action)
+    driver = EnvDriver(env, env.named, lambda commands: commands[WHEELS])
     driver.reset(seed=seed)
     t = time.perf_counter()
     driver.learn(builder, steps)
@@ -72,16 +56,38 @@ def explore(scenario: str, steps: int, seed: int, actions: list[int] | None = No
     return rate, builder
 
 
-def _taken(actions: list[int], a: int) -> int:
-    actions.append(a)
-    return a
+def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float, list[int]]:
+    """(learning, physics-only) control steps per second of the S5 world, and the actions taken.
 
-
-def learning(steps: int, seed: int = 0) -> tuple[float, list[int]]:
-    """Control steps per second of the S5 world with sensing and the S3 learner on the goal's variables, and the
-    actions it took (S3's exploration: random wheel commands, each held a while)."""
+    Learning: sensing and S3's learner choose the actions, as the lab's experiment does. Physics only: a second
+    world replays those same actions through `SoccerEnv.step_world` (no sensors, no learner), so both follow one
+    trajectory. The two run in alternating chunks, so that a shared machine's drift in speed falls on both alike.
+    """
     actions: list[int] = []
-    return explore(S5, steps, seed, actions)[0], actions
+
+    def taken(commands: Commands) -> int:
+        actions.append(commands[WHEELS])
+        return actions[-1]
+
+    env, replay = scenarios.make_env(S5, seed=seed), scenarios.make_env(S5, seed=seed)
+    builder = _builder(env, S5, seed)
+    driver = EnvDriver(env, env.named, taken)
+    driver.reset(seed=seed)
+    replay.reset(seed=seed)
+    learning = physics = 0.0
+    for k in range(chunks):
+        n = steps * (k + 1) // chunks - steps * k // chunks
+        t = time.perf_counter()
+        driver.learn(builder, n)
+        learning += time.perf_counter() - t
+        t = time.perf_counter()
+        for a in actions[-n:]:
+            if replay.step_world(a)[3]:
+                replay.reset()
+        physics += time.perf_counter() - t
+    env.close()
+    replay.close()
+    return steps / learning, steps / physics, actions
 
 
 def sensing_cost_us(samples: int = 5000, seed: int = 0) -> float:
@@ -149,8 +155,7 @@ def s3_stage_two_cores(steps: int = S3_STAGE_STEPS, seed: int = 0) -> dict[str, 
 
 def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any]:
     """Every figure, physics and learning measured back to back in this process."""
-    learn, actions = learning(steps)
-    physics = physics_only(actions)
+    learn, physics, _ = pipeline(steps)
     images, share = render_rate()
     out: dict[str, Any] = {
         "physics_only_steps_per_s": round(physics, 1),

@@ -69,15 +69,9 @@ class PerspectiveCamera:
         """|X / Z| at the image's side edges."""
         self.v_max = 0.5 / self.ky
 
-    def pack(self, surfaces: Surfaces) -> np.ndarray:
-        """`surfaces` as the sensing kernel reads them: (8, N) columns [p, n, n . p, area in the image].
-
-        A small patch's image area is f^2 * A * n.(e - p) / Z^3; the last row holds f^2 * A (f in image fractions).
-        """
-        pts, nrm = surfaces.points, surfaces.normals
-        offsets = np.einsum("ij,ij->i", pts, nrm)
-        packed = np.column_stack([pts, nrm, offsets, surfaces.areas * self.kx * self.ky])
-        return np.ascontiguousarray(packed.T, dtype=np.float64)
+    def pack(self, surfaces: Surfaces) -> Faces:
+        """`surfaces` grouped into plane faces, as the sensing kernel reads them (see `Faces`)."""
+        return Faces.of(surfaces, self.kx * self.ky)
 
     def frame(self, x: float, y: float, heading: float) -> tuple[np.ndarray, np.ndarray]:
         """The camera's eye (3,) and rotation (3, 3) whose rows are image right, image down and forward."""
@@ -87,6 +81,54 @@ class PerspectiveCamera:
         eye = np.array((x + mf * ch - ml * sh, y + mf * sh + ml * ch, mz))
         rot = np.array(((sh, -ch, 0.0), (-sp * ch, -sp * sh, -cp), (cp * ch, cp * sh, -sp)))
         return eye, rot
+
+
+@dataclass(frozen=True)
+class Faces:
+    """Surface samples grouped by the plane face they lie on, for the perspective camera.
+
+    All samples of one face share its normal, so whether the face is turned to the camera and n.(e - p), the
+    numerator of each sample's image area, are computed once per face; a face turned away, or wholly outside the
+    view, costs one test instead of one per sample. A curved surface (the ball) is one face per sample.
+    """
+
+    samples: np.ndarray
+    """(4, N): each sample's x, y, z and its area times f^2 (f in image fractions, so areas come out in image
+    fractions)."""
+    faces: np.ndarray
+    """(F, 8): each face's normal, n . p on its plane, and a sphere (centre, radius) round its samples."""
+    spans: np.ndarray
+    """(F, 2) int64: each face's [start, stop) of `samples`."""
+
+    @staticmethod
+    def of(surfaces: Surfaces, f2: float) -> Faces:
+        """Group consecutive samples with one normal and plane into faces; `f2` scales the areas."""
+        pts, nrm = surfaces.points, surfaces.normals
+        offsets = np.einsum("ij,ij->i", pts, nrm)
+        new = np.ones(len(pts), dtype=bool)
+        new[1:] = (np.abs(nrm[1:] - nrm[:-1]).max(axis=1) > 1e-12) | (np.abs(offsets[1:] - offsets[:-1]) > 1e-9)
+        starts = np.flatnonzero(new)
+        stops = np.append(starts[1:], len(pts))
+        faces = np.empty((len(starts), 8))
+        for i, (a, b) in enumerate(zip(starts.tolist(), stops.tolist(), strict=True)):
+            centre = pts[a:b].mean(axis=0)
+            radius = float(np.sqrt(((pts[a:b] - centre) ** 2).sum(axis=1)).max())
+            faces[i] = (*nrm[a], offsets[a:b].mean(), *centre, radius * (1 + 1e-9) + 1e-12)
+        samples = np.column_stack([pts, surfaces.areas * f2]).T
+        spans = np.column_stack([starts, stops]).astype(np.int64)
+        return Faces(np.ascontiguousarray(samples, dtype=np.float64), faces, spans)
+
+    @staticmethod
+    def stack(parts: list[Faces]) -> tuple[Faces, np.ndarray]:
+        """All `parts` as one, and each part's [start, stop) of its faces (K, 2)."""
+        offsets = np.cumsum([0] + [p.samples.shape[1] for p in parts])
+        counts = np.cumsum([0] + [len(p.faces) for p in parts])
+        whole = Faces(
+            np.ascontiguousarray(np.hstack([p.samples for p in parts])),
+            np.ascontiguousarray(np.vstack([p.faces for p in parts])),
+            np.ascontiguousarray(np.vstack([p.spans + o for p, o in zip(parts, offsets, strict=False)])),
+        )
+        return whole, np.column_stack([counts[:-1], counts[1:]]).astype(np.int64)
 
 
 class OmniCamera:

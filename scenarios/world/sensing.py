@@ -13,9 +13,9 @@ The model is the one `cameras.py` describes:
   goal is seen by its samples, the ball and the opponent by their centres.
 
 Packed inputs (built once by `SensorRig`):
-- `persp`: (8, N) columns [p, n, n.p, f^2 A] of every object's samples (`PerspectiveCamera.pack`), each object
-  a span of `spans`; `frames` says whose frame an object's samples are in: `WORLD` (a goal), `BALL` or `OPPONENT`
-  (in the mover's own frame); `bounds` (K, 4) is a sphere (centre, radius) round each object's samples.
+- `samples`, `faces`, `face_spans`: every object's perspective samples grouped into plane faces (`cameras.Faces`),
+  each object a span of faces in `spans`; `frames` says whose frame an object's samples are in: `WORLD` (a goal),
+  `BALL` or `OPPONENT` (the mover's own frame); `bounds` (K, 4) is a sphere (centre, radius) round each object.
 - `omni`: (M, 3) the goals' ground points and areas (`OmniCamera.pack`), with `omni_spans`.
 - `rig`: the float parameters, indexed by the constants below (`rig()` fills them).
 """
@@ -106,10 +106,30 @@ def _box_hides(px: float, py: float, pz: float, axes: np.ndarray, along: np.ndar
 
 
 @njit(cache=True)
+def _outside_view(
+    centre_x: float, centre_y: float, centre_z: float, radius: float, rot: np.ndarray, eye: np.ndarray, rig: np.ndarray
+) -> bool:
+    """Whether a sphere (in the frame of `eye` and `rot`) lies wholly behind the near plane or beside the view."""
+    bx, by, bz = centre_x - eye[0], centre_y - eye[1], centre_z - eye[2]
+    z = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
+    if z + radius <= rig[NEAR]:
+        return True
+    u_max, v_max = rig[U_MAX], rig[V_MAX]
+    cx = abs(rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz)
+    cy = abs(rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz)
+    # Distance beyond a side plane of the view (through the eye, normal (1, 0, -u_max) / norm).
+    return cx - u_max * z > radius * math.sqrt(1.0 + u_max * u_max) or cy - v_max * z > radius * math.sqrt(
+        1.0 + v_max * v_max
+    )
+
+
+@njit(cache=True)
 def _persp_centroid(
-    persp: np.ndarray,
-    start: int,
-    stop: int,
+    samples: np.ndarray,
+    faces: np.ndarray,
+    face_spans: np.ndarray,
+    first: int,
+    last: int,
     rot: np.ndarray,
     eye: np.ndarray,
     rig: np.ndarray,
@@ -122,49 +142,43 @@ def _persp_centroid(
     bound: np.ndarray,
     out: np.ndarray,
 ) -> bool:
-    """Centroid of samples [start, stop) seen from `eye` with rows of `rot` (right, down, forward), both in the
+    """Centroid of faces [first, last) seen from `eye` with rows of `rot` (right, down, forward), both in the
     samples' frame, into out[0:2]; False when the region is too small. `occluders` bit 1: the sphere, bit 2: the
     box (both in camera coordinates). `bound` (x, y, z, radius) holds every sample: when it lies wholly outside the
-    view, no sample can count and none is looked at (most steps of a random walk, for a goal)."""
+    view, no sample is looked at (most steps of a random walk, for a goal); so for each face."""
+    if _outside_view(bound[0], bound[1], bound[2], bound[3], rot, eye, rig):
+        return False
     near, u_max, v_max = rig[NEAR], rig[U_MAX], rig[V_MAX]
-    bx, by, bz = bound[0] - eye[0], bound[1] - eye[1], bound[2] - eye[2]
-    z = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
-    radius = bound[3]
-    if z + radius <= near:
-        return False
-    cx = abs(rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz)
-    cy = abs(rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz)
-    # Distance beyond a side plane of the view (through the eye, normal (1, 0, -u_max) / norm).
-    if cx - u_max * z > radius * math.sqrt(1.0 + u_max * u_max) or cy - v_max * z > radius * math.sqrt(
-        1.0 + v_max * v_max
-    ):
-        return False
     tw = tu = tv = 0.0
-    for i in range(start, stop):
-        facing = persp[3, i] * eye[0] + persp[4, i] * eye[1] + persp[5, i] * eye[2] - persp[6, i]
+    for f in range(first, last):
+        facing = faces[f, 0] * eye[0] + faces[f, 1] * eye[1] + faces[f, 2] * eye[2] - faces[f, 3]  # n.(e - p)
         if facing <= 0.0:
             continue
-        dx, dy, dz = persp[0, i] - eye[0], persp[1, i] - eye[1], persp[2, i] - eye[2]
-        z = rot[2, 0] * dx + rot[2, 1] * dy + rot[2, 2] * dz
-        if z <= near:
+        start, stop = face_spans[f, 0], face_spans[f, 1]
+        if stop - start > 4 and _outside_view(faces[f, 4], faces[f, 5], faces[f, 6], faces[f, 7], rot, eye, rig):
             continue
-        inv = 1.0 / z
-        cx = rot[0, 0] * dx + rot[0, 1] * dy + rot[0, 2] * dz
-        u = cx * inv
-        if abs(u) > u_max:
-            continue
-        cy = rot[1, 0] * dx + rot[1, 1] * dy + rot[1, 2] * dz
-        v = cy * inv
-        if abs(v) > v_max:
-            continue
-        if occluders & 1 and _sphere_hides(cx, cy, z, sphere, r2):
-            continue
-        if occluders & 2 and _box_hides(cx, cy, z, box_axes, box_along, box_half):
-            continue
-        w = persp[7, i] * facing * (inv * inv * inv)  # row 7 holds each sample's area, scaled to image fractions
-        tw += w
-        tu += w * u
-        tv += w * v
+        for i in range(start, stop):
+            dx, dy, dz = samples[0, i] - eye[0], samples[1, i] - eye[1], samples[2, i] - eye[2]
+            z = rot[2, 0] * dx + rot[2, 1] * dy + rot[2, 2] * dz
+            if z <= near:
+                continue
+            inv = 1.0 / z
+            cx = rot[0, 0] * dx + rot[0, 1] * dy + rot[0, 2] * dz
+            u = cx * inv
+            if abs(u) > u_max:
+                continue
+            cy = rot[1, 0] * dx + rot[1, 1] * dy + rot[1, 2] * dz
+            v = cy * inv
+            if abs(v) > v_max:
+                continue
+            if occluders & 1 and _sphere_hides(cx, cy, z, sphere, r2):
+                continue
+            if occluders & 2 and _box_hides(cx, cy, z, box_axes, box_along, box_half):
+                continue
+            w = samples[3, i] * facing * (inv * inv * inv)  # the image area f^2 A n.(e - p) / Z^3
+            tw += w
+            tu += w * u
+            tv += w * v
     if tw < rig[MIN_AREA]:
         return False
     out[0] = 0.5 + rig[KX] * tu / tw
@@ -266,13 +280,14 @@ def observe(
     """Every object's centroids into `obs`, per object [persp x, y, seen, omni x, y, seen] and, when the rig is
     `POLAR`, [omni distance, bearing].
 
-    `packed` is (persp, spans, frames, bounds, omni, omni_spans, rig), one argument because numba unboxes each
-    array argument apart, at a cost that grows with their number. The robot's pose, the ball's place and the
-    opponent's pose follow; a NaN ball or opponent is not in play: not seen, and hiding nothing. Goals come first
-    (one per row of `omni_spans`), then the objects `frames` marks BALL and OPPONENT. `noise` (K, 2, 3) per object
+    `packed` is (samples, faces, face_spans, spans, frames, bounds, omni, omni_spans, rig), one argument because
+    numba unboxes each array argument apart, at a cost that grows with their number. The robot's pose, the ball's
+    place and the opponent's pose follow; a NaN ball or opponent is not in play: not seen, and hiding nothing.
+    Goals come first (one per row of `omni_spans`), then the objects `frames` marks BALL and OPPONENT. `noise`
+    (K, 2, 3) per object
     and camera: (dx, dy) added to a seen centroid, and 0 in the last entry drops it (sensor dropout).
     """
-    persp, spans, frames, bounds, omni, omni_spans, rig = packed
+    samples, faces, face_spans, spans, frames, bounds, omni, omni_spans, rig = packed
     polar = rig[POLAR] > 0.0
     ch, sh = math.cos(heading), math.sin(heading)
     sp, cp = rig[SIN_PITCH], rig[COS_PITCH]
@@ -321,24 +336,35 @@ def observe(
     for j in range(spans.shape[0]):
         frame = frames[j]
         a, b = spans[j, 0], spans[j, 1]
-        seen = False
-        if frame == WORLD:
-            occ = (1 if ball_occ else 0) | (2 if opp_occ else 0)
-            seen = _persp_centroid(
-                persp, a, b, rot, eye, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
-            )
-        elif frame == BALL and has_ball:
+        # Each object is seen in its own frame; the occluders are the other movers.
+        in_play = True
+        view_rot, view_eye, occ = rot, eye, (1 if ball_occ else 0) | (2 if opp_occ else 0)
+        if frame == BALL:
+            in_play = has_ball
             _into_frame(eye, rot, ball_x, ball_y, 0.0, eye_l, rot_l)
-            occ = 2 if opp_occ else 0
-            seen = _persp_centroid(
-                persp, a, b, rot_l, eye_l, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
-            )
-        elif frame == OPPONENT and has_opp:
+            view_rot, view_eye, occ = rot_l, eye_l, 2 if opp_occ else 0
+        elif frame == OPPONENT:
+            in_play = has_opp
             _into_frame(eye, rot, opp_x, opp_y, opp_yaw, eye_l, rot_l)
-            occ = 1 if ball_occ else 0
-            seen = _persp_centroid(
-                persp, a, b, rot_l, eye_l, rig, sphere, r2, box_axes, box_along, box_half, occ, bounds[j], cell
-            )
+            view_rot, view_eye, occ = rot_l, eye_l, 1 if ball_occ else 0
+        seen = in_play and _persp_centroid(
+            samples,
+            faces,
+            face_spans,
+            a,
+            b,
+            view_rot,
+            view_eye,
+            rig,
+            sphere,
+            r2,
+            box_axes,
+            box_along,
+            box_half,
+            occ,
+            bounds[j],
+            cell,
+        )
         seen = seen and noise[j, 0, 2] > 0.0
         if seen:
             cell[0] += noise[j, 0, 0]

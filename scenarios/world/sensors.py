@@ -21,7 +21,7 @@ import numpy as np
 from mlrl_core import Variable
 from scenarios.world import sensing
 from scenarios.world.ball import BallSpec
-from scenarios.world.cameras import OmniCamera, OmniSpec, PerspectiveCamera, PerspectiveSpec
+from scenarios.world.cameras import Faces, OmniCamera, OmniSpec, PerspectiveCamera, PerspectiveSpec
 from scenarios.world.field import FieldSpec
 from scenarios.world.kicker import KickerSpec
 from scenarios.world.opponent import OpponentSpec
@@ -99,11 +99,14 @@ class SensorRig:
             frames.append(sensing.OPPONENT)
             persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing)))
             opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))
+        faces, spans = Faces.stack(persp)
         self._packed = (
-            np.ascontiguousarray(np.hstack(persp)),
-            _spans([p.shape[1] for p in persp]),
+            faces.samples,
+            faces.faces,
+            faces.spans,
+            spans,
             np.array(frames, dtype=np.int64),
-            np.array([_bounding_sphere(p[0:3]) for p in persp]),
+            np.array([_bounding_sphere(p.samples[0:3]) for p in persp]),
             np.ascontiguousarray(np.vstack(omni)) if omni else np.zeros((0, 3)),
             _spans([len(o) for o in omni]),
             sensing.rig(cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar),
@@ -162,7 +165,7 @@ class SensorRig:
         self.obs_variables.append(v)
         self.variables.append(v)
 
-    def _goal_samples(self, field: FieldSpec, goal_name: str) -> np.ndarray:
+    def _goal_samples(self, field: FieldSpec, goal_name: str) -> Faces:
         parts = field.goal_parts(field.goal(goal_name))
         surfaces = box_surfaces(parts, self.spec.persp_spacing)
         return self.perspective.pack(_facing_somewhere(surfaces, field, self.perspective.mount[2]))

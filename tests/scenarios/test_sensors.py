@@ -11,7 +11,7 @@ import scenarios
 from scenarios.env import SoccerEnv
 from scenarios.world.cameras import OmniCamera, OmniSpec, PerspectiveCamera
 from scenarios.world.sensors import Placement
-from scenarios.world.surfaces import box_surfaces
+from scenarios.world.surfaces import Surfaces, box_surfaces
 
 
 def _named(env: SoccerEnv, x: float, y: float, heading: float) -> dict[str, float]:
@@ -81,12 +81,12 @@ def test_perspective_loses_a_goal_outside_its_field_of_view(env: SoccerEnv) -> N
     assert env.observation_at(-1.0, 0.0, math.radians(70))[2] == 0.0
 
 
-def _oracle_persp(cam: PerspectiveCamera, samples: np.ndarray, x: float, y: float, h: float, ball=None):  # type: ignore[no-untyped-def]
+def _oracle_persp(cam: PerspectiveCamera, samples: Surfaces, x: float, y: float, h: float, ball=None):  # type: ignore[no-untyped-def]
     """The perspective model written out over every sample with numpy: no quick rejects, ball as a sphere."""
     eye, rot = cam.frame(x, y, h)
-    p, n, area = samples[0:3], samples[3:6], samples[7]
+    p, n, area = samples.points.T, samples.normals.T, samples.areas * cam.kx * cam.ky
     c = rot @ (p - eye[:, None])
-    facing = n.T @ eye - samples[6]
+    facing = (n * (eye[:, None] - p)).sum(axis=0)
     z = c[2]
     inv = 1.0 / np.maximum(z, cam.spec.near)
     u, v = c[0] * inv, c[1] * inv
@@ -109,7 +109,7 @@ def test_compiled_sensing_matches_the_model_written_out(variant: str) -> None:
     env.reset(seed=0)
     field, cam = env.world.spec.field, env.sensors.perspective
     spacing = env.sensors.spec.persp_spacing
-    samples = cam.pack(box_surfaces(field.goal_parts(field.goal("blue")), spacing))
+    samples = box_surfaces(field.goal_parts(field.goal("blue")), spacing)
     ball = env.world.spec.ball
     rng = np.random.default_rng(3)
     seen = hidden = 0

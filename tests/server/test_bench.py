@@ -1,4 +1,4 @@
-"""`mlrl-lab bench` compares like with like: the physics-only run replays the learning run's own actions."""
+"""`mlrl-lab bench` compares like with like: the physics-only world replays the learning world's own actions."""
 
 from __future__ import annotations
 
@@ -7,23 +7,19 @@ from server import bench
 
 
 def test_physics_only_replays_the_learners_actions_on_the_same_trajectory() -> None:
-    rate, actions = bench.learning(600)
-    assert rate > 0 and len(actions) == 600
+    learning, physics, actions = bench.pipeline(600, chunks=3)
+    assert learning > 0 and physics > 0 and len(actions) == 600
     min_hold = scenarios.load_scenario(bench.S5).hierarchy.min_hold
     changes = sum(1 for a, b in zip(actions, actions[1:], strict=False) if a != b)
     assert changes < len(actions) / min_hold  # S3's exploration holds each command a while
     assert len(set(actions)) > 3  # and its commands are random
     # `step_world` is `step` without the sensors: the same actions walk the robot along the same path.
-    env = scenarios.make_env(bench.S5, seed=0)
-    env.reset(seed=0)
-    for a in actions:
-        state = env.step_world(a)[0]
-    replayed = state.robot
-    env.close()
-    env = scenarios.make_env(bench.S5, seed=0)
-    env.reset(seed=0)
-    for a in actions:
-        env.step(a)
-    assert env.world.robot_pose() == replayed
-    env.close()
-    assert bench.physics_only(actions) > 0
+    poses = []
+    for step in ("step_world", "step"):
+        env = scenarios.make_env(bench.S5, seed=0)
+        env.reset(seed=0)
+        for a in actions:
+            getattr(env, step)(a)
+        poses.append(env.world.robot_pose())
+        env.close()
+    assert poses[0] == poses[1]
