@@ -7,7 +7,7 @@ from .control import Commands, Controller, Explorer, Greedy
 from .hierarchy import Hierarchy
 from .hold import MacroHold, Timeouts
 from .layer import Layer
-from .learners import ModelBased, QLearning, make_learner
+from .learners import LearnerOptions, ModelBased, ModelBasedOptions, QLearning, QLearningOptions, make_learner
 from .model import TransitionModel
 from .module import LearningModule
 from .persistence import CheckpointError, load, save
@@ -34,9 +34,11 @@ __all__ = [
     "Grid",
     "Hierarchy",
     "Layer",
+    "LearnerOptions",
     "LearningModule",
     "MacroHold",
     "ModelBased",
+    "ModelBasedOptions",
     "Modules",
     "Observation",
     "Parallel",
@@ -45,6 +47,7 @@ __all__ = [
     "Product",
     "Progress",
     "QLearning",
+    "QLearningOptions",
     "StateSpace",
     "TaskRunner",
     "Timeouts",

@@ -19,7 +19,7 @@ from .control import Commands, Controller, Explorer
 from .hierarchy import Hierarchy
 from .hold import Timeouts
 from .layer import Layer
-from .learners import LEARNERS, make_learner
+from .learners import LearnerOptions, learner_options, make_learner
 from .spaces import StateSpace
 from .variables import Observation
 
@@ -48,8 +48,9 @@ class ConstructionConfig:
     """Each level above 2 may hold its activation this many times longer."""
     max_levels: int = 6
     """Stop stacking here even if the top layer still holds several modules."""
-    learner: str = "model_based"
-    """How every layer's modules learn: "model_based" (value iteration on the counts) or "q_learning" (the paper's)."""
+    learner: str | LearnerOptions = "model_based"
+    """How every layer's modules learn: "model_based" (value iteration on the counts) or "q_learning" (the paper's),
+    by name (default options) or as its options; held as the options."""
 
     def __post_init__(self) -> None:
         if not self.steps or min(self.steps) < 1:
@@ -58,8 +59,7 @@ class ConstructionConfig:
             raise ValueError(f"theta_cover must lie in (0, 1], got {self.theta_cover}")
         if not 1 <= self.min_hold <= self.hold_timeout:
             raise ValueError(f"min_hold must lie in [1, hold_timeout={self.hold_timeout}], got {self.min_hold}")
-        if self.learner not in LEARNERS:
-            raise ValueError(f"learner must be one of {sorted(LEARNERS)}, got {self.learner!r}")
+        object.__setattr__(self, "learner", learner_options(self.learner))  # frozen: normalised once
         if self.max_levels < 2:
             raise ValueError(f"max_levels must be at least 2, got {self.max_levels}")
 
@@ -68,6 +68,7 @@ class ConstructionConfig:
         return self.steps[min(level, len(self.steps)) - 1]
 
     def timeouts(self) -> Timeouts:
+        """How the construction's layers hold their actions, and so how its hierarchy runs (`Hierarchy.timeouts`)."""
         return Timeouts(self.hold_timeout, self.macro_timeout, self.timeout_growth, self.min_hold)
 
 
@@ -120,8 +121,9 @@ class AutoConstruction:
         bottom = Layer(
             "L1", 1, self.bottom_space, self.actions, gamma=self.config.gamma, learner=make_learner(self.config.learner)
         )
-        self.hierarchy = Hierarchy(bottom)
-        self.controller = Controller(self.hierarchy, self.config.timeouts(), self.rng)
+        timeouts = self.config.timeouts()
+        self.hierarchy = Hierarchy(bottom, timeouts=timeouts)  # a task on it, or on its checkpoint, holds alike
+        self.controller = Controller(self.hierarchy, timeouts, self.rng)
         self.level = 1
         self.steps_done = 0
         self._level_left = self.config.budget(1)

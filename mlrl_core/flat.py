@@ -15,7 +15,7 @@ from .control import Commands, Controller, Explorer
 from .hierarchy import Hierarchy
 from .hold import Timeouts
 from .layer import Layer
-from .learners import make_learner
+from .learners import LearnerOptions, make_learner
 from .spaces import StateSpace
 from .task import TaskRunner
 from .variables import Observation
@@ -30,7 +30,7 @@ class FlatBaseline:
     budget: int
     rng: np.random.Generator
     gamma: float = 0.9
-    learner: str = "model_based"
+    learner: str | LearnerOptions = "model_based"
     timeouts: Timeouts = field(default_factory=Timeouts)
     steps_done: int = 0
 

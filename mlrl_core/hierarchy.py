@@ -15,7 +15,7 @@ from .actions import Modules, Parallel, Primitive
 from .activation import Activation
 from .hold import Timeouts
 from .layer import Layer
-from .learners import make_learner
+from .learners import LearnerOptions, make_learner
 from .spaces import LOST
 from .variables import Observation
 
@@ -26,7 +26,8 @@ class Hierarchy:
     def __init__(self, bottom: Layer | list[Layer], *, timeouts: Timeouts | None = None) -> None:
         self.timeouts = timeouts
         """How long its layers hold their actions when a `TaskRunner` is given no timeouts (`hold.py`); None: the
-        controller's defaults, `Timeouts()`. The coach's hierarchy decides on every step (S6)."""
+        controller's defaults, `Timeouts()`. S3's construction sets the holds it explored with; the coach's
+        hierarchy decides on every step (S6)."""
         self.layers: list[Layer] = []
         """Every layer, in an order where each comes after the layers it reads (bottom first)."""
         self._by_id: dict[str, Layer] = {}
@@ -72,7 +73,7 @@ class Hierarchy:
         """The last layer added: in a finished hierarchy, the one that stands for the task."""
         return self.layers[-1]
 
-    def stack(self, gamma: float, learner: str = "model_based") -> Layer:
+    def stack(self, gamma: float, learner: str | LearnerOptions = "model_based") -> Layer:
         """S3: add a layer on the winner of the current top layer, acting by activating its modules."""
         lower = self.top
         layer = Layer(
@@ -132,7 +133,7 @@ class Hierarchy:
                         "state_space": layer.space.name,
                         "n_states": layer.n_states,
                         "action_space": layer.actions.name,
-                        "learner": layer.learner.kind,
+                        "learner": layer.learner.options.kind,
                         "modules": modules,
                     }
                 )

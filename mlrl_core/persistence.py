@@ -40,8 +40,11 @@ from .recipe import RecipeError, VariableSpec, join_path
 from .recipe_build import build, recipe_of, variables_of
 from .recipe_dict import from_dict, read, to_dict
 
-SCHEMA_VERSION = 1
-"""The manifest layout this module writes and reads."""
+SCHEMA_VERSION = 2
+"""The manifest layout this module writes. Version 2 gives each layer's learner as a table of its kind and options;
+version 1 gave its name only, and such a checkpoint loads with that learner's default options."""
+READABLE_VERSIONS = (1, 2)
+"""The manifest layouts this module reads; one reader serves both, since a learner's name is still a valid recipe."""
 FORMAT = "mlrl-lab checkpoint"
 MANIFEST = "manifest.json"
 _FILE_NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]*\.npz")
@@ -228,11 +231,11 @@ def _read_manifest(path: Path) -> dict[str, Any]:
     if _get(manifest, "format", str) != FORMAT:
         raise CheckpointError(MANIFEST, "format", f"must be {FORMAT!r}, got {manifest['format']!r}")
     version = _get(manifest, "schema_version", int)
-    if version != SCHEMA_VERSION:
+    if version not in READABLE_VERSIONS:
         raise CheckpointError(
             MANIFEST,
             "schema_version",
-            f"{version} is not supported; this version of mlrl_core reads schema version {SCHEMA_VERSION}",
+            f"{version} is not supported; this version of mlrl_core reads schema versions {list(READABLE_VERSIONS)}",
         )
     return manifest
 

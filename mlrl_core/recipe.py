@@ -2,9 +2,10 @@
 
 A recipe lists layers. Each names its level, its state space (a grid over observation variables, a union or
 product of such, or an `Activation` of lower layers' modules), its action space (motor commands, the modules of
-lower layers, or one choice per actuator group at once), its learner and its modules' goals. It holds no learned
-numbers: `persistence.py` stores those beside it. Scenario files and checkpoints carry a recipe as a plain dict
-(`recipe_dict.py`); `recipe_build.py` turns a recipe into a `Hierarchy` and a hierarchy back into its recipe.
+lower layers, or one choice per actuator group at once), its learner with the learner's options, and its modules'
+goals. It holds no learned numbers: `persistence.py` stores those beside it. Scenario files and checkpoints carry a
+recipe as a plain dict (`recipe_dict.py`); `recipe_build.py` turns a recipe into a `Hierarchy` and a hierarchy back
+into its recipe.
 
 A recipe is checked when it is made, and every error names the field: `layers[2] ('L3').space.sources[0]:
 unknown layer 'L9'`. Layers are kept in an order where each comes after the layers it depends on (its state's
@@ -46,17 +47,25 @@ class HierarchyRecipe:
     layers: tuple[LayerSpec, ...]
     """The layers; kept in an order where each follows the layers it depends on."""
     auto: ConstructionConfig | None = None
-    """S3: grow levels above the declared bottom layer by coverage and stacking (`recipe_build.construction`)."""
+    """S3: grow levels above the declared bottom layer by coverage and stacking (`recipe_build.auto_construction`)."""
     timeouts: Timeouts | None = None
     """How long the layers hold their actions when the hierarchy runs (`Hierarchy.timeouts`); None: the
-    controller's defaults. An `auto` recipe gives them as its hold_timeout, min_hold and macro_timeout."""
+    controller's defaults. An `auto` recipe holds as its construction explores (`ConstructionConfig.timeouts`):
+    left out, they are filled in from auto, and given, they must agree with it."""
 
     def __post_init__(self) -> None:
         layers = tuple(self.layers)
         if not layers:
             raise RecipeError("layers", "a hierarchy needs at least one layer")
-        if self.auto is not None and self.timeouts is not None:
-            raise RecipeError("timeouts", "an auto recipe holds by auto's hold_timeout, min_hold and macro_timeout")
+        if self.auto is not None:
+            held = self.auto.timeouts()
+            if self.timeouts is not None and self.timeouts != held:
+                raise RecipeError(
+                    "timeouts",
+                    f"{self.timeouts} differ from auto's {held} (its hold_timeout, macro_timeout, timeout_growth "
+                    "and min_hold): an auto-built hierarchy runs with the holds it was built with; leave them out",
+                )
+            object.__setattr__(self, "timeouts", held)  # frozen: normalised once
         ids = [la.id for la in layers]
         twice = next((k for k, i in enumerate(ids) if i in ids[:k]), None)
         if twice is not None:

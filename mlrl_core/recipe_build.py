@@ -142,7 +142,7 @@ def recipe_of(hierarchy: Hierarchy, *, auto: ConstructionConfig | None = None) -
                 layer.level,
                 _space_spec(layer.space, f"{where}.space"),
                 _action_spec(layer.actions, hierarchy),
-                layer.learner.kind,
+                layer.learner.options,
                 layer.gamma,
                 modules,
             )

@@ -3,7 +3,9 @@
 The dict mirrors the dataclasses of `recipe.py`: one key per field, tuples as lists, and a `kind` key where a
 field takes one of several specs ("grid", "union", "product", "activation"; "primitive", "modules", "parallel").
 A field with a default may be left out, and a field that is None is left out on the way out (TOML has no null).
-`bins` takes one number or a list. For example, S3's bottom layer in a scenario file:
+`bins` takes one number or a list. `learner` takes a name, meaning that learner's defaults, or a table of its kind
+and options, e.g. `learner = { kind = "q_learning", alpha = 0.5 }`; it is written out as the table. For example,
+S3's bottom layer in a scenario file:
 
     [[hierarchy.layers]]
     id = "L1"
@@ -120,17 +122,18 @@ def _read_union(options: tuple[Any, ...], value: Any, path: str) -> Any:
         return None
     options = tuple(o for o in options if o is not type(None))
     tagged = {o.kind: o for o in options if dataclasses.is_dataclass(o) and hasattr(o, "kind")}
-    if tagged:
+    plain = tuple(o for o in options if o not in tagged.values())
+    if tagged and (isinstance(value, Mapping) or not plain):  # a table; anything else, e.g. a learner's name, below
         if not isinstance(value, Mapping):
             raise RecipeError(path, f"must be a table with a kind among {list(tagged)}, got {_kind_of(value)}")
         if value.get("kind") not in tagged:
             raise RecipeError(join_path(path, "kind"), f"must be one of {list(tagged)}, got {value.get('kind')!r}")
         return read(tagged[value["kind"]], value, path)
     listed = isinstance(value, list | tuple)
-    for o in options:  # e.g. int | tuple[int, ...]: a list goes to the tuple, anything else to the scalar
+    for o in plain:  # e.g. int | tuple[int, ...]: a list goes to the tuple, anything else to the scalar
         if (typing.get_origin(o) is tuple) == listed:
             return _read(o, value, path)
-    return _read(options[0], value, path)
+    return _read(plain[0], value, path)
 
 
 def _write(value: Any) -> Any:

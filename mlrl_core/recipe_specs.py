@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from .activation import MODES
-from .learners import LEARNERS
+from .learners import LearnerOptions, learner_options
 from .variables import Variable
 
 _DEFAULT_MODULE_ID = re.compile(r"m\d+")
@@ -311,8 +311,9 @@ class LayerSpec:
     """Its state space: read from the observation at level 1, an activation of lower modules above."""
     actions: ActionSpec
     """Its action space: motor commands, lower modules, or one choice per group at once."""
-    learner: str = "model_based"
-    """How its modules learn: model_based (value iteration on counts) or q_learning."""
+    learner: str | LearnerOptions = "model_based"
+    """How its modules learn, and with which options: model_based (value iteration on counts) or q_learning. A
+    name alone means that learner's default options; the spec holds the options either way."""
     gamma: float = 0.9
     """Discount per (macro) transition."""
     modules: tuple[ModuleSpec, ...] = ()
@@ -327,8 +328,10 @@ class LayerSpec:
             raise RecipeError("level", "a layer whose state is an activation of lower modules sits at level 2 or up")
         if not isinstance(self.space, ActivationSpec) and self.level != 1:
             raise RecipeError("level", f"a layer that reads the observation belongs to level 1, got {self.level}")
-        if self.learner not in LEARNERS:
-            raise RecipeError("learner", f"must be one of {sorted(LEARNERS)}, got {self.learner!r}")
+        try:
+            _set(self, "learner", learner_options(self.learner))
+        except ValueError as e:
+            raise RecipeError("learner", str(e)) from None
         if not 0.0 < self.gamma < 1.0:
             raise RecipeError("gamma", f"must lie in (0, 1), got {self.gamma}")
         _set(self, "modules", tuple(self.modules))

@@ -38,7 +38,7 @@ def hierarchy_overhead(exp: Experiment, episodes: int = 5) -> dict[str, Any]:
             if exp.step_episode() is not None:
                 break
     target = exp.world.named(exp.world.target_observation(TASK))
-    runner = TaskRunner(exp.hierarchy, target, exp.config.timeouts(), np.random.default_rng(0))
+    runner = TaskRunner(exp.hierarchy, target, None, np.random.default_rng(0))
     t = time.perf_counter()
     for obs in recorded:
         runner.act(obs)

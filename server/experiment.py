@@ -29,7 +29,6 @@ class Experiment:
         self.world = self.env.unwrapped
         self.recipe = hierarchy_recipe(self.scenario, learning_scale)
         self.builder = auto_construction(self.recipe, self.world.variables, np.random.default_rng(seed))
-        self.config = self.builder.config
         self.driver = EnvDriver(self.env, self.world.named, lambda commands: commands[WHEELS])
         self.driver.reset(seed=seed)
         self._runner: TaskRunner | None = None
@@ -72,7 +71,7 @@ class Experiment:
         if not self.learning_done:
             raise RuntimeError("the learning stage is not finished; tasks run on the built hierarchy")
         target = self.world.named(self.world.target_observation(task))
-        self._runner = TaskRunner(self.hierarchy, target, self.config.timeouts(), np.random.default_rng(seed))
+        self._runner = TaskRunner(self.hierarchy, target, None, np.random.default_rng(seed))  # its own holds
         self.driver.reset(seed, {"task": task})
         self._episode_steps = 0
 

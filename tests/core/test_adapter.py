@@ -26,7 +26,7 @@ def test_a_two_level_hierarchy_learns_frozen_lake() -> None:
     layers = builder.hierarchy.layers
     assert len(layers) >= 2 and layers[-1].n_modules == 1
     goal = cell(SIZE * SIZE - 1)
-    runner = TaskRunner(builder.hierarchy, goal, config.timeouts(), np.random.default_rng(1))
+    runner = TaskRunner(builder.hierarchy, goal, None, np.random.default_rng(1))  # the holds it was built with
     results = [driver.run_episode(runner, seed=k, max_steps=100) for k in range(5)]
     assert all(r.success and r.reward == 1.0 for r in results), results
     assert all(r.steps <= 12 for r in results)  # the shortest path is 6 steps

@@ -137,7 +137,7 @@ def test_the_papers_q_learning_builds_a_hierarchy_that_reaches_its_targets() -> 
     config = ConstructionConfig(steps=(8000, 8000), hold_timeout=4, macro_timeout=21, learner="q_learning")
     builder = build(0, world, config)
     layers = builder.hierarchy.layers
-    assert [la.learner.kind for la in layers] == ["q_learning"] * len(layers)
+    assert [la.learner.options.kind for la in layers] == ["q_learning"] * len(layers)
     assert len(layers) >= 2 and layers[-1].n_modules == 1
     reached = 0
     for target in world.free[::5]:
@@ -151,5 +151,5 @@ def test_the_papers_q_learning_builds_a_hierarchy_that_reaches_its_targets() -> 
                 obs = world.step(runner.act(obs))
             reached += world.pos == target
     assert reached == len(world.free[::5]) * len(world.free[::7])
-    with pytest.raises(ValueError, match="learner must be one of"):
+    with pytest.raises(ValueError, match="unknown learner .sarsa.; the learners are"):
         ConstructionConfig(learner="sarsa")

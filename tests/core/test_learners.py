@@ -3,7 +3,17 @@
 import numpy as np
 import pytest
 
-from mlrl_core import Grid, Layer, ModelBased, Primitive, QLearning, Variable, make_learner
+from mlrl_core import (
+    Grid,
+    Layer,
+    ModelBased,
+    ModelBasedOptions,
+    Primitive,
+    QLearning,
+    QLearningOptions,
+    Variable,
+    make_learner,
+)
 
 MOVE = Primitive("move", ("-", "+"), rest=0)
 
@@ -27,7 +37,7 @@ def walk(layer: Layer, steps: int, seed: int = 0) -> None:
 
 
 def test_q_learning_and_model_based_agree_on_a_deterministic_corridor() -> None:
-    mb, ql = corridor(ModelBased()), corridor(QLearning(alpha=0.5, replay_sweeps=30))
+    mb, ql = corridor(ModelBased()), corridor(QLearning(QLearningOptions(alpha=0.5, replay_sweeps=30)))
     walk(mb, 3000)
     walk(ql, 3000)
     mb.plan()
@@ -39,7 +49,7 @@ def test_q_learning_and_model_based_agree_on_a_deterministic_corridor() -> None:
 
 
 def test_q_learning_updates_every_module_from_each_transition_online() -> None:
-    ql = corridor(QLearning(alpha=1.0))
+    ql = corridor(QLearning(QLearningOptions(alpha=1.0)))
     ql.plan()
     ql.observe(1, 0, 0)  # one step left into module 0's goal
     assert ql.q[1, 0, 0] == 0.9 and ql.values[1, 0] == 0.9
@@ -61,14 +71,47 @@ def test_model_based_replans_once_per_refresh_for_all_modules() -> None:
     np.testing.assert_allclose(mb.values, before, atol=1e-6)  # same world: warm start lands on the same values
 
 
-def test_learner_names() -> None:
-    assert make_learner("q_learning").kind == "q_learning"
-    with pytest.raises(ValueError, match="learner must be one of"):
+def test_learners_by_name_or_by_options() -> None:
+    assert make_learner("q_learning").options == QLearningOptions() and make_learner().options == ModelBasedOptions()
+    made = make_learner(QLearningOptions(alpha=0.5, replay_sweeps=3))
+    assert isinstance(made, QLearning) and made.options.alpha == 0.5 and made.options.replay_sweeps == 3
+    with pytest.raises(ValueError, match=r"^unknown learner 'sarsa'; the learners are \['model_based', 'q_learning'\]"):
         make_learner("sarsa")
 
 
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: QLearningOptions(alpha=0.0), "alpha must lie in (0, 1], got 0.0"),
+        (lambda: QLearningOptions(alpha=1.5), "alpha must lie in (0, 1], got 1.5"),
+        (lambda: QLearningOptions(replay_sweeps=0), "replay_sweeps must be a positive integer, got 0"),
+        (lambda: QLearningOptions(replay_sweeps=2.5), "replay_sweeps must be a positive integer, got 2.5"),
+        (lambda: ModelBasedOptions(tol=-1e-3), "tol must be a positive number, got -0.001"),
+        (lambda: ModelBasedOptions(tol=float("nan")), "tol must be a positive number, got nan"),
+    ],
+)
+def test_bad_learner_options_are_named(make, message) -> None:
+    with pytest.raises(ValueError) as e:
+        make()
+    assert str(e.value) == message
+
+
+def test_the_options_change_what_is_learned() -> None:
+    slow, fast = corridor(QLearning(QLearningOptions(alpha=0.1))), corridor(QLearning(QLearningOptions(alpha=1.0)))
+    for layer in (slow, fast):
+        layer.plan()
+        layer.observe(1, 0, 0)
+    assert fast.q[1, 0, 0] == pytest.approx(0.9) and slow.q[1, 0, 0] == pytest.approx(0.09)
+    rough = corridor(ModelBased(ModelBasedOptions(tol=0.5)))
+    exact = corridor(ModelBased())
+    for layer in (rough, exact):
+        walk(layer, 500)
+        layer.plan()
+    assert rough.plan_state.sweeps < exact.plan_state.sweeps
+
+
 def test_online_q_learning_keeps_the_winner_up_to_date() -> None:
-    ql = corridor(QLearning(alpha=1.0), goals=(0, 5))
+    ql = corridor(QLearning(QLearningOptions(alpha=1.0)), goals=(0, 5))
     ql.plan()
     assert ql.winner[1] == 2  # nothing learned yet: no module active
     ql.observe(1, 0, 0)

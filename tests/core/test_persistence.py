@@ -88,7 +88,8 @@ def test_after_load_the_same_observations_give_the_same_actions_and_g(built, fol
 
 def test_the_manifest_lists_version_recipe_files_shapes_and_dtypes(built, folder) -> None:
     manifest = json.loads((folder / "manifest.json").read_text())
-    assert manifest["schema_version"] == SCHEMA_VERSION == 1
+    assert manifest["schema_version"] == SCHEMA_VERSION == 2
+    assert manifest["recipe"]["layers"][0]["learner"] == {"kind": "model_based", "tol": 1e-6}
     assert manifest["variables"] == [
         {"name": "x", "low": 0.0, "high": 9.0, "doc": ""},
         {"name": "y", "low": 0.0, "high": 9.0, "doc": ""},
@@ -137,7 +138,7 @@ def test_q_learning_layers_keep_their_transitions_and_go_on_learning_alike(tmp_p
     loaded, config = load(save(h, tmp_path / "q"))
     assert config == {}
     a, b = h.bottom, loaded.bottom
-    assert b.learner.kind == "q_learning" and b.learner.transitions == a.learner.transitions
+    assert b.learner.options.kind == "q_learning" and b.learner.transitions == a.learner.transitions
     assert len(b.learner.transitions) == 200 and [m.id for m in b.modules] == ["L1.m0", "L1.right_end"]
     np.testing.assert_array_equal(a.q, b.q)
     for layer in (a, b):
@@ -189,8 +190,8 @@ def set_path(manifest: dict, keys: list, value) -> None:
     [
         (
             ["schema_version"],
-            2,
-            "manifest.json: schema_version: 2 is not supported; this version of mlrl_core reads schema version 1",
+            3,
+            "manifest.json: schema_version: 3 is not supported; this version of mlrl_core reads schema versions [1, 2]",
         ),
         (["schema_version"], KeyError, "manifest.json: schema_version: missing"),
         (["schema_version"], "1", "manifest.json: schema_version: must be an integer, got str '1'"),
@@ -221,6 +222,16 @@ def set_path(manifest: dict, keys: list, value) -> None:
             "manifest.json: recipe.layers[0] ('L1').space.variables[1]: unknown variable 'z'",
         ),
         (["variables", 0, "high"], -1.0, "manifest.json: variables[0]: Variable 'x': need finite low < high"),
+        (
+            ["recipe", "layers", 0, "learner", "tol"],
+            0,
+            "manifest.json: recipe.layers[0].learner: tol must be a positive number, got 0.0",
+        ),
+        (
+            ["recipe", "layers", 1, "learner"],
+            {"kind": "model_based", "sweeps": 3},
+            "manifest.json: recipe.layers[1].learner.sweeps: unknown field; ModelBasedOptions has ['tol', 'kind']",
+        ),
     ],
 )
 def test_a_broken_manifest_gets_a_clear_error_and_changes_nothing(folder, keys, value, message) -> None:

@@ -3,11 +3,24 @@
 import json
 import math
 import tomllib
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from mlrl_core import LOST, Controller, Explorer, Hierarchy, Layer, Primitive, StateSpace, Timeouts, Variable
+from mlrl_core import (
+    LOST,
+    Controller,
+    Explorer,
+    Hierarchy,
+    Layer,
+    ModelBasedOptions,
+    Primitive,
+    QLearningOptions,
+    StateSpace,
+    Timeouts,
+    Variable,
+)
 from mlrl_core import wheel_labels as wheels
 from mlrl_core.recipe import (
     ActivationSpec,
@@ -101,6 +114,18 @@ def s6_recipe(threshold: float | None = None, cuts: tuple[float, ...] | None = N
     return HierarchyRecipe((*subtasks, *tasks))
 
 
+def s5_tuned() -> HierarchyRecipe:
+    """S5 with learners away from their defaults: the options are part of each layer's description."""
+    vehicle, kicker, coordinator = s5_recipe().layers
+    return HierarchyRecipe(
+        (
+            replace(vehicle, learner=QLearningOptions(alpha=0.5, replay_sweeps=3)),
+            replace(kicker, learner="q_learning"),
+            replace(coordinator, learner=ModelBasedOptions(tol=1e-3)),
+        )
+    )
+
+
 def s6_stepwise() -> HierarchyRecipe:
     """S6 as the coach makes it: a hierarchy that decides on every step."""
     return HierarchyRecipe(s6_recipe().layers, timeouts=Timeouts(bottom=1, macro=1))
@@ -110,6 +135,7 @@ ALL = [
     s3_recipe,
     s4_recipe,
     s5_recipe,
+    s5_tuned,
     s6_recipe,
     lambda: s6_recipe(0.5),
     lambda: s6_recipe(cuts=(0.3, 1.0)),
@@ -117,12 +143,26 @@ ALL = [
 ]
 
 
-@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S6", "S6-binary", "S6-cuts", "S6-timeouts"])
+@pytest.mark.parametrize("make", ALL, ids=["S3", "S4", "S5", "S5-tuned", "S6", "S6-binary", "S6-cuts", "S6-timeouts"])
 def test_round_trips_through_hierarchy_dict_and_json(make) -> None:
     r = make()
     assert recipe_of(build(r, VARS)) == r
     assert from_dict(to_dict(r)) == r
     assert from_dict(json.loads(json.dumps(to_dict(r)))) == r
+
+
+def test_a_layer_is_built_with_its_learners_options_and_a_name_means_the_defaults() -> None:
+    r = s5_tuned()
+    assert r.layer("kicker").learner == QLearningOptions()  # given by name
+    h = build(r, VARS)
+    assert h.layer("vehicle").learner.options == QLearningOptions(alpha=0.5, replay_sweeps=3)
+    assert h.layer("kicker").learner.options == QLearningOptions(alpha=0.2, replay_sweeps=20)
+    assert h.layer("coordinator").learner.options == ModelBasedOptions(tol=1e-3)
+    layers = to_dict(r)["layers"]
+    assert layers[0]["learner"] == {"kind": "q_learning", "alpha": 0.5, "replay_sweeps": 3}
+    assert layers[2]["learner"] == {"kind": "model_based", "tol": 1e-3}
+    layers[0]["learner"] = "q_learning"  # as older files give it: the name alone
+    assert from_dict({"layers": layers}).layer("vehicle").learner == QLearningOptions()
 
 
 def test_s3_stacked_structure() -> None:
@@ -215,10 +255,13 @@ def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None
     obs = world.reset()
     while not builder.done:
         obs = world.step(builder.act(obs))
+    assert recipe.timeouts == builder.hierarchy.timeouts == CONFIG.timeouts() != Timeouts()
     described = recipe_of(builder.hierarchy, auto=CONFIG)
     assert described.auto == CONFIG and len(described.layers) == len(builder.hierarchy.layers) >= 2
+    assert described.timeouts == CONFIG.timeouts()
     assert from_dict(json.loads(json.dumps(to_dict(described)))) == described
     rebuilt = build(described, world.variables)
+    assert rebuilt.timeouts == CONFIG.timeouts()
     for a, b in zip(builder.hierarchy.layers, rebuilt.layers, strict=True):
         assert (a.id, a.n_states, a.actions.n) == (b.id, b.n_states, b.actions.n)
         assert [m.goal for m in a.modules] == [m.goal for m in b.modules]
@@ -230,6 +273,13 @@ def test_auto_recipe_runs_the_s3_construction_and_describes_its_result() -> None
             world.variables,
             None,
         )
+    tuned = replace(bottom, learner=ModelBasedOptions(tol=1e-3))
+    with pytest.raises(
+        RecipeError,
+        match=r"^layers\[0\] \('L1'\)\.learner: ModelBasedOptions\(tol=0.001\) differs from auto.learner "
+        r"ModelBasedOptions\(tol=1e-06\)",
+    ):
+        auto_construction(HierarchyRecipe((tuned,), CONFIG), world.variables, None)
 
 
 SCENARIO_TOML = """
@@ -269,7 +319,7 @@ def test_a_scenario_file_maps_onto_a_recipe() -> None:
     assert r.layers[0].modules[1] == ModuleSpec((80, 81), "far_corner")
     assert r.auto.steps == (100, 50) and r.auto.theta_cover == 0.7 and r.auto.gamma == 0.9
     h = build(r, VARS)
-    assert h.layer("L1").n_states == 81 + 82 and h.layer("L2").learner.kind == "q_learning"
+    assert h.layer("L1").n_states == 81 + 82 and h.layer("L2").learner.options == QLearningOptions()
     assert [m.id for m in h.layer("L1").modules] == ["L1.m0", "L1.far_corner"] and h.layer("L2").gamma == 0.8
     assert "auto" not in to_dict(s3_recipe()) and "threshold" not in to_dict(s3_recipe())["layers"][1]["space"]
 
@@ -305,7 +355,37 @@ def broken(path: list, value) -> dict:
         (
             ["layers", 1, "learner"],
             "sarsa",
-            "layers[1].learner: must be one of ['model_based', 'q_learning'], got 'sarsa'",
+            "layers[1].learner: unknown learner 'sarsa'; the learners are ['model_based', 'q_learning']",
+        ),
+        (
+            ["layers", 1, "learner"],
+            {"kind": "sarsa"},
+            "layers[1].learner.kind: must be one of ['model_based', 'q_learning'], got 'sarsa'",
+        ),
+        (
+            ["layers", 1, "learner"],
+            {"kind": "q_learning", "beta": 0.5},
+            "layers[1].learner.beta: unknown field; QLearningOptions has ['alpha', 'replay_sweeps', 'kind']",
+        ),
+        (
+            ["layers", 1, "learner"],
+            {"kind": "q_learning", "alpha": 0},
+            "layers[1].learner: alpha must lie in (0, 1], got 0.0",
+        ),
+        (
+            ["layers", 1, "learner"],
+            {"kind": "q_learning", "replay_sweeps": 2.5},
+            "layers[1].learner.replay_sweeps: must be an integer, got float 2.5",
+        ),
+        (
+            ["layers", 1, "learner"],
+            {"kind": "model_based", "alpha": 0.5},
+            "layers[1].learner.alpha: unknown field; ModelBasedOptions has ['tol', 'kind']",
+        ),
+        (
+            ["auto", "learner"],
+            {"kind": "model_based", "tol": 0},
+            "auto.learner: tol must be a positive number, got 0.0",
         ),
         (
             ["layers", 0, "space", "a", "bins"],
@@ -332,7 +412,11 @@ def broken(path: list, value) -> dict:
         ),
         (["auto", "theta_cover"], 0, "auto: theta_cover must lie in (0, 1], got 0.0"),
         (["timeouts"], {"bottom": 0}, "timeouts: min_hold must lie in [1, bottom timeout=0], got 1"),
-        (["timeouts"], {"bottom": 5}, "timeouts: an auto recipe holds by auto's hold_timeout, min_hold and macro"),
+        (
+            ["timeouts"],
+            {"bottom": 5},
+            "timeouts: Timeouts(bottom=5, macro=91, growth=2.0, min_hold=1) differ from auto's Timeouts(bottom=31,",
+        ),
         (["layers", 1, "gamma"], True, "layers[1].gamma: must be a number, got bool True"),
     ],
 )
