@@ -190,18 +190,18 @@ class SensorRig:
         obs = np.empty(len(self.obs_variables), dtype=np.float32)
         sensing.observe(self._packed, x, y, heading, bx, by, ox, oy, oh, noise, obs)
         if self.kicker is not None:
-            obs[self._n_sighted :] = self._kicker_state(x, y, heading, placement)
+            obs[self._n_sighted], obs[self._n_sighted + 1] = self._kicker_state(x, y, heading, placement)
         return obs
 
-    def _kicker_state(self, x: float, y: float, heading: float, placement: Placement) -> list[float]:
+    def _kicker_state(self, x: float, y: float, heading: float, placement: Placement) -> tuple[float, float]:
+        """(paddle angle, ball held)."""
         assert self.kicker is not None
         angle = placement.paddle if placement.paddle is not None else 0.0
-        held = 0.0
-        if placement.ball is not None and self.kicker.closed(angle):
-            dx, dy = placement.ball[0] - x, placement.ball[1] - y
-            c, s = math.cos(heading), math.sin(heading)
-            held = float(self.kicker.ball_in_pocket(c * dx + s * dy, -s * dx + c * dy))
-        return [angle, held]
+        if placement.ball is None or not self.kicker.closed(angle):
+            return angle, 0.0
+        dx, dy = placement.ball[0] - x, placement.ball[1] - y
+        c, s = math.cos(heading), math.sin(heading)
+        return angle, float(self.kicker.ball_in_pocket(c * dx + s * dy, -s * dx + c * dy))
 
     def named(self, obs: np.ndarray) -> dict[str, float]:
         """The sensor variables of `obs` by name, NaN where the object is not seen."""
