@@ -143,5 +143,9 @@ class OmniCamera:
 
     @staticmethod
     def pack(surfaces: Surfaces) -> np.ndarray:
-        """`surfaces` as the sensing kernel reads them: (N, 3) rows [x, y, area]; the mirror sees their ground place."""
-        return np.ascontiguousarray(np.column_stack([surfaces.points[:, :2], surfaces.areas]), dtype=np.float64)
+        """`surfaces` as the sensing kernel reads them: (N, 3) rows [x, y, area]. The mirror sees a sample by its
+        ground place only, so the samples one above the other on an upright face are one row with their areas
+        summed: the same centroid from a few times fewer rows."""
+        ground, inverse = np.unique(surfaces.points[:, :2], axis=0, return_inverse=True)
+        areas = np.bincount(inverse.ravel(), weights=surfaces.areas, minlength=len(ground))
+        return np.ascontiguousarray(np.column_stack([ground, areas]), dtype=np.float64)
