@@ -123,7 +123,7 @@ class AutoConstruction:
         )
         timeouts = self.config.timeouts()
         self.hierarchy = Hierarchy(bottom, timeouts=timeouts)  # a task on it, or on its checkpoint, holds alike
-        self.controller = Controller(self.hierarchy, timeouts, self.rng)
+        self.controller = Controller(self.hierarchy, timeouts, self.rng, trace=None)
         self.level = 1
         self.steps_done = 0
         self._level_left = self.config.budget(1)

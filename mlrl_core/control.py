@@ -104,7 +104,8 @@ class Controller:
     hierarchy: Hierarchy
     timeouts: Timeouts
     rng: np.random.Generator
-    trace: Trace = field(default_factory=Trace)
+    trace: Trace | None = field(default_factory=Trace)
+    """Where each step is recorded; None records nothing (the learning stage, whose record is its models)."""
     root: Frame | None = None
     states: dict[str, int] = field(default_factory=dict)
     commands: Commands = field(default_factory=dict)
@@ -165,7 +166,8 @@ class Controller:
         self._run(self.root, states, commands)
         self.commands = commands
         self.steps += 1
-        self.trace.record(self.steps, states, self.chain, commands)
+        if self.trace is not None:
+            self.trace.record(self.steps, states, self.chain, commands)
         return commands
 
     def _run(self, f: Frame, states: dict[str, int], commands: Commands) -> None:

@@ -96,7 +96,8 @@ class TaskRunner:
         """Start a new episode: control returns to the top."""
         self.depth = -1
         self.reached = False
-        self.controller.trace.clear()
+        if self.controller.trace is not None:
+            self.controller.trace.clear()
 
     @property
     def chain(self) -> list[str]:
