@@ -1,4 +1,4 @@
-"""The viewer's GUI panel: learning progress, controls, the robot's cameras, activation bars and the layer graph.
+"""The viewer's GUI panel: learning progress and controls, activation bars, the layer graph, the robot's cameras.
 
 Widgets only show what the latest snapshot says and forward button presses as commands; which command is legal
 is the Lab's business. Each setter skips unchanged values because every assignment is a websocket message.
@@ -85,15 +85,16 @@ class ViewerPanels:
                 hint="Run the chosen task once, in real time",
             )
             self.message = gui.add_html("")
+        # The hierarchy first, right under the controls: how it forms is what the lab is for.
+        with gui.add_folder("Goal state activation", order=1):
+            self.bars = gui.add_html(activation_bars_html(None, None))
+        with gui.add_folder("Layer graph", order=2):
+            self.graph = gui.add_html(layer_graph_html(None, None))
         self.cameras: dict[str, viser.GuiImageHandle] = {}
-        for order, (name, shape) in enumerate(CAMERA_SHAPES.items(), start=1):
+        for order, (name, shape) in enumerate(CAMERA_SHAPES.items(), start=3):
             with gui.add_folder(_CAMERA_TITLES[name], order=order):
                 placeholder = np.zeros(shape, dtype=np.uint8)
                 self.cameras[name] = gui.add_image(placeholder, format="jpeg", jpeg_quality=80)
-        with gui.add_folder("Goal state activation", order=3):
-            self.bars = gui.add_html(activation_bars_html(None, None))
-        with gui.add_folder("Layer graph", order=4):
-            self.graph = gui.add_html(layer_graph_html(None, None))
 
         self.learning_button.on_click(lambda _: self._press(("learning", self._learning_command)))
         self._tasks: dict[str, str] = {}
