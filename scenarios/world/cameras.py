@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from scenarios.world.parts import Vec3
-from scenarios.world.surfaces import Surfaces
+from scenarios.world.surfaces import Surfaces, bounding_sphere, spans
 
 
 @dataclass(frozen=True)
@@ -108,27 +108,24 @@ class Faces:
         new = np.ones(len(pts), dtype=bool)
         new[1:] = (np.abs(nrm[1:] - nrm[:-1]).max(axis=1) > 1e-12) | (np.abs(offsets[1:] - offsets[:-1]) > 1e-9)
         starts = np.flatnonzero(new)
-        stops = np.append(starts[1:], len(pts))
-        faces = np.empty((len(starts), 8))
-        for i, (a, b) in enumerate(zip(starts.tolist(), stops.tolist(), strict=True)):
-            centre = pts[a:b].mean(axis=0)
-            radius = float(np.sqrt(((pts[a:b] - centre) ** 2).sum(axis=1)).max())
-            faces[i] = (*nrm[a], offsets[a:b].mean(), *centre, radius * (1 + 1e-9) + 1e-12)
+        lengths = np.diff(np.append(starts, len(pts))).tolist()
+        face_spans = spans(lengths)
+        faces = np.array(
+            [(*nrm[a], offsets[a:b].mean(), *bounding_sphere(pts[a:b])) for a, b in face_spans.tolist()]
+        ).reshape(-1, 8)
         samples = np.column_stack([pts, surfaces.areas * f2]).T
-        spans = np.column_stack([starts, stops]).astype(np.int64)
-        return Faces(np.ascontiguousarray(samples, dtype=np.float64), faces, spans)
+        return Faces(np.ascontiguousarray(samples, dtype=np.float64), faces, face_spans)
 
     @staticmethod
     def stack(parts: list[Faces]) -> tuple[Faces, np.ndarray]:
         """All `parts` as one, and each part's [start, stop) of its faces (K, 2)."""
-        offsets = np.cumsum([0] + [p.samples.shape[1] for p in parts])
-        counts = np.cumsum([0] + [len(p.faces) for p in parts])
+        at = spans([p.samples.shape[1] for p in parts])[:, 0]
         whole = Faces(
             np.ascontiguousarray(np.hstack([p.samples for p in parts])),
             np.ascontiguousarray(np.vstack([p.faces for p in parts])),
-            np.ascontiguousarray(np.vstack([p.spans + o for p, o in zip(parts, offsets, strict=False)])),
+            np.ascontiguousarray(np.vstack([p.spans + a for p, a in zip(parts, at, strict=True)])),
         )
-        return whole, np.column_stack([counts[:-1], counts[1:]]).astype(np.int64)
+        return whole, spans([len(p.faces) for p in parts])
 
 
 class OmniCamera:

@@ -26,7 +26,7 @@ from scenarios.world.field import FieldSpec
 from scenarios.world.kicker import KickerSpec
 from scenarios.world.opponent import OpponentSpec
 from scenarios.world.robot import RobotSpec
-from scenarios.world.surfaces import Surfaces, box_surfaces, sphere_surfaces
+from scenarios.world.surfaces import Surfaces, bounding_sphere, box_surfaces, spans, sphere_surfaces
 
 CAMERAS = ("persp", "omni")
 _CAMERA_DOC = {"persp": "perspective (wide-angle) image", "omni": "omni-directional image"}
@@ -80,37 +80,7 @@ class SensorRig:
         self.perspective = PerspectiveCamera(spec.perspective, robot.persp_camera)
         self.omni = OmniCamera(spec.omni)
         self.kicker: KickerSpec | None = robot.kicker
-        cam = self.perspective
-        names, frames = list(goals), [sensing.WORLD] * len(goals)
-        persp = [self._goal_samples(field, goal) for goal in goals.values()]
-        omni = [
-            OmniCamera.pack(box_surfaces(field.goal_parts(field.goal(g)), spec.omni_spacing)) for g in goals.values()
-        ]
-        opponent_box = None
-        if ball is not None:
-            names.append("ball")
-            frames.append(sensing.BALL)
-            persp.append(cam.pack(sphere_surfaces(ball.radius, (0.0, 0.0, ball.radius), spec.ball_points)))
-        if opponent is not None:
-            r = opponent.robot
-            body = [p for p in r.parts()["base"] if p.name == "robot_body"][0]
-            lifted = type(body)(body.name, "box", body.size, body.color, (0.0, 0.0, r.base_height))
-            names.append("opponent")
-            frames.append(sensing.OPPONENT)
-            persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing)))
-            opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))
-        faces, spans = Faces.stack(persp)
-        self._packed = (
-            faces.samples,
-            faces.faces,
-            faces.spans,
-            spans,
-            np.array(frames, dtype=np.int64),
-            np.array([_bounding_sphere(p.samples[0:3]) for p in persp]),
-            np.ascontiguousarray(np.vstack(omni)) if omni else np.zeros((0, 3)),
-            _spans([len(o) for o in omni]),
-            sensing.rig(cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar),
-        )
+        names, self._packed = _pack(self.perspective, spec, field, goals, ball, opponent)
         """The kernel's fixed inputs, in the order of `sensing.observe`."""
         self._clean = np.zeros((len(names), 2, 3))
         """No noise and no dropout: the kernel's `noise` input when the sensors are perfect."""
@@ -165,11 +135,6 @@ class SensorRig:
         self.obs_variables.append(v)
         self.variables.append(v)
 
-    def _goal_samples(self, field: FieldSpec, goal_name: str) -> Faces:
-        parts = field.goal_parts(field.goal(goal_name))
-        surfaces = box_surfaces(parts, self.spec.persp_spacing)
-        return self.perspective.pack(_facing_somewhere(surfaces, field, self.perspective.mount[2]))
-
     # -- reading --------------------------------------------------------------------------------------------
     def seed(self, rng: np.random.Generator) -> None:
         """The generator that draws sensor noise and dropout (the env passes one per episode seed)."""
@@ -209,17 +174,47 @@ class SensorRig:
         return {name: vals[i] if s < 0 or vals[s] > 0.5 else math.nan for name, i, s in self._named}
 
 
-def _bounding_sphere(points: np.ndarray) -> tuple[float, float, float, float]:
-    """A sphere (x, y, z, radius) round the columns of `points` (3, N): centred on their mean."""
-    centre = points.mean(axis=1)
-    radius = float(np.sqrt(((points - centre[:, None]) ** 2).sum(axis=0)).max()) * (1 + 1e-9) + 1e-9
-    return (*(float(c) for c in centre), radius)
-
-
-def _spans(lengths: list[int]) -> np.ndarray:
-    """[start, stop) of consecutive blocks of these lengths, as the kernel's (K, 2) int64 array."""
-    stops = np.cumsum(lengths, dtype=np.int64)
-    return np.ascontiguousarray(np.column_stack([stops - np.asarray(lengths, dtype=np.int64), stops]).reshape(-1, 2))
+def _pack(
+    cam: PerspectiveCamera,
+    spec: SensorSpec,
+    field: FieldSpec,
+    goals: dict[str, str],
+    ball: BallSpec | None,
+    opponent: OpponentSpec | None,
+) -> tuple[list[str], tuple]:
+    """The objects' names (goals first, then the ball and the opponent) and the kernel's fixed inputs."""
+    names, frames = list(goals), [sensing.WORLD] * len(goals)
+    persp, omni = [], []
+    for goal in goals.values():
+        parts = field.goal_parts(field.goal(goal))
+        persp.append(cam.pack(_facing_somewhere(box_surfaces(parts, spec.persp_spacing), field, cam.mount[2])))
+        omni.append(OmniCamera.pack(box_surfaces(parts, spec.omni_spacing)))
+    opponent_box = None
+    if ball is not None:
+        names.append("ball")
+        frames.append(sensing.BALL)
+        persp.append(cam.pack(sphere_surfaces(ball.radius, (0.0, 0.0, ball.radius), spec.ball_points)))
+    if opponent is not None:
+        r = opponent.robot
+        body = [p for p in r.parts()["base"] if p.name == "robot_body"][0]
+        lifted = type(body)(body.name, "box", body.size, body.color, (0.0, 0.0, r.base_height))
+        names.append("opponent")
+        frames.append(sensing.OPPONENT)
+        persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing)))
+        opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))
+    faces, objects = Faces.stack(persp)
+    packed = (
+        faces.samples,
+        faces.faces,
+        faces.spans,
+        objects,
+        np.array(frames, dtype=np.int64),
+        np.array([bounding_sphere(p.samples[0:3].T) for p in persp]),
+        np.ascontiguousarray(np.vstack(omni)) if omni else np.zeros((0, 3)),
+        spans([len(o) for o in omni]),
+        sensing.rig(cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar),
+    )
+    return names, packed
 
 
 def _facing_somewhere(surfaces: Surfaces, field: FieldSpec, height: float) -> Surfaces:

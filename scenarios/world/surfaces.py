@@ -61,6 +61,20 @@ def box_surfaces(parts: list[Part], spacing: float, skip_ground: bool = True) ->
     return Surfaces(np.concatenate(pts), np.concatenate(nrm), np.concatenate(area))
 
 
+def bounding_sphere(points: np.ndarray) -> tuple[float, float, float, float]:
+    """A sphere (x, y, z, radius) round `points` (N, 3), centred on their mean; a hair wider, so every point lies
+    strictly inside."""
+    centre = points.mean(axis=0)
+    radius = float(np.sqrt(((points - centre) ** 2).sum(axis=1)).max())
+    return (*(float(c) for c in centre), radius * (1 + 1e-9) + 1e-12)
+
+
+def spans(lengths: list[int]) -> np.ndarray:
+    """[start, stop) of consecutive blocks of these lengths, as a (K, 2) int64 array."""
+    stops = np.cumsum(lengths, dtype=np.int64)
+    return np.column_stack([stops - np.asarray(lengths, dtype=np.int64), stops]).reshape(-1, 2)
+
+
 def _require_axis_aligned_box(part: Part) -> None:
     if part.shape != "box" or part.quaternion != IDENTITY:
         raise ValueError(f"part {part.name!r}: only axis-aligned boxes can be sampled")
