@@ -1,5 +1,5 @@
 """The worlds the learner lives in: the pybullet soccer field, the PWS robot, its cameras and one scenario per
-experiment of the paper (DESIGN §4). The public API is in CONTRACT.md:
+experiment of the paper (DESIGN §4). The public API:
 
     scenarios.SCENARIO_NAMES, scenarios.load_scenario(name), scenarios.list_scenarios(),
     scenarios.make_env(name, seed=None, render_mode=None) -> SoccerEnv

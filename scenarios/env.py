@@ -25,7 +25,7 @@ from scenarios.world.world import SoccerWorld
 
 
 class SoccerEnv(gym.Env[np.ndarray, int]):
-    """The PWS robot on the soccer field with logical camera sensors (CONTRACT.md).
+    """The PWS robot on the soccer field with logical camera sensors.
 
     Actions are `Discrete(9)`, `a = 3 * left_level + right_level`; with the S5 kicking device `Discrete(27)`,
     `a = 9 * paddle_level + wheels` (paddle 0 home, 1 catch, 2 kick), so actions 0-8 are the plain wheel commands
@@ -161,7 +161,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         """Release the pybullet client."""
         self.world.close()
 
-    # -- lab extras (CONTRACT.md) --------------------------------------------------------------------------------
+    # -- lab extras: what the server uses beyond Gymnasium ---------------------------------------------------------
     def render_perspective(self) -> np.ndarray:
         """TinyRenderer image (240, 320, 3) uint8 from the robot's perspective camera, for the viewer only."""
         x, y, heading = self.world.robot_pose()

@@ -1,4 +1,4 @@
-"""SoccerEnv follows Gymnasium's contract and the lab's (CONTRACT.md)."""
+"""SoccerEnv follows Gymnasium's contract and offers the lab's extras."""
 
 from __future__ import annotations
 
