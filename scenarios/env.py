@@ -161,7 +161,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         """Release the pybullet client."""
         self.world.close()
 
-    # -- lab extras: what the server uses beyond Gymnasium ---------------------------------------------------------
+    # -- lab extras: what the server uses beyond Gymnasium ------------------------------------------------------
     def render_perspective(self) -> np.ndarray:
         """TinyRenderer image (240, 320, 3) uint8 from the robot's perspective camera, for the viewer only."""
         x, y, heading = self.world.robot_pose()
