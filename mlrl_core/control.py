@@ -53,6 +53,11 @@ class Greedy:
     """The chooser's own goal state activation per state."""
     q: np.ndarray
     """Its action values, shape (n_states, n_actions)."""
+    near: float = 1.0
+    """Actions whose Q is at least this share of the best count as equally good, and one of them is picked at
+    random; 1 takes the best only. A state of an image grid aliases many poses, so the model's small differences
+    between actions there are mostly noise, and a deterministic choice that fails at one pose fails there for good;
+    a random choice among the near-best (a memoryless stochastic policy) does not stay stuck."""
 
     def choose(self, state: int, rng: np.random.Generator, allowed: np.ndarray | None) -> int:
         n = self.q.shape[1]
@@ -60,7 +65,12 @@ class Greedy:
             return random_action(rng, n, allowed)
         row = self.q[state] if allowed is None else np.where(allowed, self.q[state], -1.0)
         a = int(row.argmax())
-        return a if row[a] > 0.0 else random_action(rng, n, allowed)
+        if row[a] <= 0.0:
+            return random_action(rng, n, allowed)
+        if self.near >= 1.0:
+            return a
+        choices = np.flatnonzero(row >= self.near * row[a])
+        return int(choices[rng.integers(len(choices))])
 
 
 @dataclass
@@ -74,9 +84,9 @@ class Explorer:
         return random_action(rng, self.n_actions, allowed)
 
 
-def module_chooser(layer: Layer, k: int) -> Greedy:
-    """The chooser of module k of `layer`."""
-    return Greedy(layer.modules[k].id, layer.values[:, k], layer.q[:, :, k])
+def module_chooser(layer: Layer, k: int, near_steps: float = 0.0) -> Greedy:
+    """The chooser of module k of `layer`; `near_steps` as in `Controller`."""
+    return Greedy(layer.modules[k].id, layer.values[:, k], layer.q[:, :, k], layer.gamma**near_steps)
 
 
 @dataclass
@@ -111,6 +121,9 @@ class Controller:
     commands: Commands = field(default_factory=dict)
     """The motor commands of the last step."""
     steps: int = 0
+    near_steps: float = 0.0
+    """Modules below the controlling layer pick at random among the actions whose Q lies within this many
+    discounted (macro) transitions of the best, Q >= gamma**near_steps * max Q (`Greedy.near`); 0: the best only."""
     _whole: dict[int, bool] = field(default_factory=dict)
 
     def take_control(self, layer: Layer, chooser: Chooser, *, record: bool = False) -> None:
@@ -178,7 +191,7 @@ class Controller:
             a = f.chooser.choose(s, self.rng, self._allowed(f, states))
             if a != h.action:
                 f.children = [
-                    self._frame(low, module_chooser(low, k))
+                    self._frame(low, module_chooser(low, k, self.near_steps))
                     for low, k in ((self.hierarchy.layer(lid), k) for lid, k in activated(f.layer, a))
                 ]
             h.begin(s, a)

@@ -81,12 +81,18 @@ class TaskRunner:
         rng: np.random.Generator,
         *,
         top: str | None = None,
+        near_steps: float = 0.0,
     ) -> None:
         """`timeouts` None: the hierarchy's own (`Hierarchy.timeouts`), else the controller's defaults. `top` names
-        the layer that stands for the task, where a hierarchy holds several tasks (S6)."""
+        the layer that stands for the task, where a hierarchy holds several tasks (S6). `near_steps`: every module
+        on the way picks at random among its actions within that many discounted transitions of the best
+        (`Controller.near_steps`); 0 takes the best only."""
         self.hierarchy = hierarchy
         self.targets = targets_of(hierarchy, target, top)
-        self.controller = Controller(hierarchy, timeouts or hierarchy.timeouts or Timeouts(), rng)
+        self.near_steps = near_steps
+        self.controller = Controller(
+            hierarchy, timeouts or hierarchy.timeouts or Timeouts(), rng, near_steps=near_steps
+        )
         self._rest = rest_commands(hierarchy)
         self.depth = -1
         """Index into `targets` of the layer in control; -1 before the first step."""
@@ -114,7 +120,8 @@ class TaskRunner:
             return dict(self._rest)
         if depth != self.depth:
             t = self.targets[depth]
-            self.controller.take_control(t.layer, Greedy(t.label, t.values, t.q))
+            near = t.layer.gamma**self.near_steps
+            self.controller.take_control(t.layer, Greedy(t.label, t.values, t.q, near))
             self.depth = depth
         return self.controller.act(obs)
 

@@ -68,6 +68,9 @@ class HierarchySpec(_Strict):
     macro_timeout: int = Field(91, ge=1)
     """Control steps a higher layer's choice of lower module is held at most."""
     max_levels: int = Field(6, ge=1)
+    task_near_steps: float = Field(0.0, ge=0.0)
+    """In a task, each module picks at random among its actions within this many discounted transitions of the
+    best (mlrl_core.control.Greedy.near); 0 takes the best only."""
     learner: Literal["model_based", "q_learning"] = "model_based"
     """How the modules learn: value iteration on the layer's counts, or the paper's Q-learning."""
 

@@ -71,7 +71,8 @@ class Experiment:
         if not self.learning_done:
             raise RuntimeError("the learning stage is not finished; tasks run on the built hierarchy")
         target = self.world.named(self.world.target_observation(task))
-        self._runner = TaskRunner(self.hierarchy, target, None, np.random.default_rng(seed))  # its own holds
+        near = self.scenario.hierarchy.task_near_steps  # its own holds, and its tie tolerance
+        self._runner = TaskRunner(self.hierarchy, target, None, np.random.default_rng(seed), near_steps=near)
         self.driver.reset(seed, {"task": task})
         self._episode_steps = 0
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from mlrl_core import AutoConstruction, ConstructionConfig
+from mlrl_core.control import Greedy
 
 from .worlds import RoomsWorld
 
@@ -34,3 +35,17 @@ def test_min_hold_keeps_a_motor_command_for_at_least_that_many_steps() -> None:
 def test_min_hold_must_fit_the_timeout() -> None:
     with pytest.raises(ValueError, match="min_hold"):
         ConstructionConfig(hold_timeout=5, min_hold=6)
+
+
+def test_greedy_picks_among_the_near_best_actions_only_when_asked() -> None:
+    q = np.array([[0.50, 0.49, 0.30, 0.48, 0.10]])
+    values = q.max(axis=1)
+    rng = np.random.default_rng(0)
+    best = Greedy("m", values, q)
+    assert {best.choose(0, rng, None) for _ in range(50)} == {0}  # near = 1: the argmax, always
+    near = Greedy("m", values, q, near=0.95)
+    picks = [near.choose(0, rng, None) for _ in range(600)]
+    assert set(picks) == {0, 1, 3}  # within 5% of the best; 0.30 and 0.10 never
+    assert min(picks.count(a) for a in (0, 1, 3)) > 150  # uniformly among them
+    allowed = np.array([False, True, True, True, True])
+    assert {near.choose(0, rng, allowed) for _ in range(100)} == {1, 3}  # masked actions never, the rest near 0.49
