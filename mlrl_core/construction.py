@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .actions import Primitive
-from .activation import Activation
 from .control import Commands, Controller, Explorer
 from .hierarchy import Hierarchy
 from .hold import Timeouts
@@ -76,13 +75,12 @@ def assign_modules(layer: Layer, theta_cover: float, min_visits: int) -> list[st
     """Cover every sufficiently visited state of `layer` with modules; returns the growth log."""
     log: list[str] = []
     layer.plan()
-    none = layer.space.none if isinstance(layer.space, Activation) else -1
     visits = layer.model.visits
     for s in np.argsort(-visits, kind="stable"):
         s = int(s)
         if visits[s] < min_visits:
             break
-        if s == none or not layer.observes(s):
+        if not layer.observes(s):
             continue  # "not seen" is no place to reach
         best = float(layer.values[s].max()) if layer.n_modules else 0.0
         if best >= theta_cover:

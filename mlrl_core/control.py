@@ -84,11 +84,6 @@ class Explorer:
         return random_action(rng, self.n_actions, allowed)
 
 
-def module_chooser(layer: Layer, k: int, near_steps: float = 0.0) -> Greedy:
-    """The chooser of module k of `layer`; `near_steps` as in `Controller`."""
-    return Greedy(layer.modules[k].id, layer.values[:, k], layer.q[:, :, k], layer.gamma**near_steps)
-
-
 @dataclass
 class Frame:
     """One layer's part of the active tree: who chooses there, the action it holds, and the frames below."""
@@ -117,14 +112,17 @@ class Controller:
     trace: Trace | None = field(default_factory=Trace)
     """Where each step is recorded; None records nothing (the learning stage, whose record is its models)."""
     root: Frame | None = None
-    states: dict[str, int] = field(default_factory=dict)
     commands: Commands = field(default_factory=dict)
     """The motor commands of the last step."""
     steps: int = 0
     near_steps: float = 0.0
-    """Modules below the controlling layer pick at random among the actions whose Q lies within this many
-    discounted (macro) transitions of the best, Q >= gamma**near_steps * max Q (`Greedy.near`); 0: the best only."""
+    """Every module acting for a goal picks at random among the actions whose Q lies within this many discounted
+    (macro) transitions of the best, Q >= gamma**near_steps * max Q (`Greedy.near`); 0: the best only."""
     _whole: dict[int, bool] = field(default_factory=dict)
+
+    def greedy(self, layer: Layer, label: str, values: np.ndarray, q: np.ndarray) -> Greedy:
+        """A chooser acting for the goal whose activations and action values (of `layer`) these are."""
+        return Greedy(label, values, q, layer.gamma**self.near_steps)
 
     def take_control(self, layer: Layer, chooser: Chooser, *, record: bool = False) -> None:
         """Put `chooser` in charge of `layer`; the frames below follow its choices."""
@@ -159,8 +157,6 @@ class Controller:
         root = self.root
         if root is None:
             return []
-        if not root.children:  # the learning stage's lone explorer: every step of it
-            return [root.chooser.label]
         out: list[str] = []
         stack = [root]
         while stack:
@@ -169,12 +165,12 @@ class Controller:
             stack.extend(reversed(f.children))
         return out
 
-    def act(self, obs: Observation) -> Commands:
-        """One control step: the motor commands to send."""
+    def act(self, obs: Observation, states: dict[str, int] | None = None) -> Commands:
+        """One control step: the motor commands to send; `states` are `hierarchy.states(obs)` if the caller has them."""
         if self.root is None:
             raise RuntimeError("no layer is in control; call take_control first")
-        states = self.hierarchy.states(obs)
-        self.states = states
+        if states is None:
+            states = self.hierarchy.states(obs)
         commands: Commands = {}
         self._run(self.root, states, commands)
         self.commands = commands
@@ -191,7 +187,7 @@ class Controller:
             a = f.chooser.choose(s, self.rng, self._allowed(f, states))
             if a != h.action:
                 f.children = [
-                    self._frame(low, module_chooser(low, k, self.near_steps))
+                    self._frame(low, self.greedy(low, low.modules[k].id, low.values[:, k], low.q[:, :, k]))
                     for low, k in ((self.hierarchy.layer(lid), k) for lid, k in activated(f.layer, a))
                 ]
             h.begin(s, a)

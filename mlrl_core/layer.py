@@ -51,11 +51,6 @@ class Layer:
         """Names of the Activation spaces built on this layer's modules; while any exists the modules are fixed."""
 
     @property
-    def reads_observation(self) -> bool:
-        """A bottom layer (sensors); otherwise the layer reads lower modules' activations."""
-        return not isinstance(self.space, Activation)
-
-    @property
     def n_states(self) -> int:
         return self.space.n
 
@@ -134,10 +129,7 @@ class Layer:
         return self._plan
 
     def _update_winner(self, rows: np.ndarray) -> None:
-        """The module with the highest g in each of `rows`; `n_modules` (none) where every g is 0."""
-        values = self._plan.values[rows]
-        best = values.argmax(axis=1) if self.n_modules else np.zeros(len(rows), dtype=np.int64)
-        self.winner[rows] = np.where(values.max(axis=1, initial=0.0) > 0.0, best, self.n_modules)
+        self.winner[rows] = winner_of(self._plan.values[rows])
 
     @property
     def plan_state(self) -> Plan:
@@ -165,3 +157,12 @@ class Layer:
     def module_by_goal(self, state: int) -> LearningModule | None:
         """The first module whose goal contains `state`."""
         return next((m for m in self.modules if state in m.goal), None)
+
+
+def winner_of(values: np.ndarray) -> np.ndarray:
+    """The winner each row of goal activations (states x modules) gives: the module with the highest g, or the
+    number of modules (none) where every g is 0."""
+    m = values.shape[1]
+    if m == 0:
+        return np.zeros(len(values), dtype=np.int64)
+    return np.where(values.max(axis=1) > 0.0, values.argmax(axis=1), m)

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from .hierarchy import Hierarchy
-from .layer import Layer
+from .layer import Layer, winner_of
 from .learners import QLearning
 from .planning import Plan
 from .recipe import RecipeError, VariableSpec, join_path
@@ -355,7 +355,11 @@ def _check_consistent(name: str, layer: Layer, arrays: dict[str, np.ndarray]) ->
         ),
         (bool(np.all(arrays["values"][arrays["goal_mask"]] == 1.0)), "values", "must be 1 on every module's goal"),
         (bool(np.all((arrays["q"] >= 0.0) & (arrays["q"] <= 1.0))), "q", "action values must lie in [0, 1]"),
-        (np.array_equal(arrays["winner"], _winner(arrays["values"])), "winner", "is not the module with the highest g"),
+        (
+            np.array_equal(arrays["winner"], winner_of(arrays["values"])),
+            "winner",
+            "is not the module with the highest g",
+        ),
     ]
     for ok, key, problem in problems:
         if not ok:
@@ -368,14 +372,6 @@ def _check_consistent(name: str, layer: Layer, arrays: dict[str, np.ndarray]) ->
             raise CheckpointError(name, "transitions", f"must be (state < {n}, action < {a}, next state < {n}) rows")
         if len(t) != int(arrays["total"]):
             raise CheckpointError(name, "transitions", f"holds {len(t)} transitions, the counts {int(arrays['total'])}")
-
-
-def _winner(values: np.ndarray) -> np.ndarray:
-    """The winner each state's values give: the module with the highest g, or len(modules) where all are 0."""
-    n, m = values.shape
-    if m == 0:
-        return np.zeros(n, dtype=np.int64)
-    return np.where(values.max(axis=1) > 0.0, values.argmax(axis=1), m)
 
 
 def _restore(layer: Layer, arrays: dict[str, np.ndarray], counters: dict[str, int]) -> None:

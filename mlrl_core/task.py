@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .actions import Modules
-from .control import Commands, Controller, Greedy, rest_commands
+from .control import Commands, Controller, rest_commands
 from .hierarchy import Hierarchy
 from .hold import Timeouts
 from .layer import Layer
@@ -89,7 +89,6 @@ class TaskRunner:
         (`Controller.near_steps`); 0 takes the best only."""
         self.hierarchy = hierarchy
         self.targets = targets_of(hierarchy, target, top)
-        self.near_steps = near_steps
         self.controller = Controller(
             hierarchy, timeouts or hierarchy.timeouts or Timeouts(), rng, near_steps=near_steps
         )
@@ -115,15 +114,13 @@ class TaskRunner:
         depth = self._controlling(states)
         self.reached = depth == len(self.targets)
         if self.reached:
-            self.controller.states = states
             self.depth = -1
             return dict(self._rest)
         if depth != self.depth:
             t = self.targets[depth]
-            near = t.layer.gamma**self.near_steps
-            self.controller.take_control(t.layer, Greedy(t.label, t.values, t.q, near))
+            self.controller.take_control(t.layer, self.controller.greedy(t.layer, t.label, t.values, t.q))
             self.depth = depth
-        return self.controller.act(obs)
+        return self.controller.act(obs, states)
 
     def _controlling(self, states: dict[str, int]) -> int:
         """Control only descends: the layer in charge stays until it is in its target state."""

@@ -67,11 +67,6 @@ class SubtaskModule:
         goal[seen] = self.layer.goal_mask[states[seen], self.module.index]
         return g, goal
 
-    def activation(self, obs: Observation) -> float:
-        """Goal state activation g of one observation."""
-        s = self.grid.index(obs)
-        return 0.0 if s == LOST else float(self.layer.values[s, self.module.index])
-
     def learn(self, instructions: Sequence[CoachInstruction], hold_timeout: int) -> int:
         """Count the instructions' macro transitions on this module's grid into its layer's model; replan."""
         n = learn_layer(self.layer, instructions, self.states, hold_timeout)
