@@ -200,10 +200,6 @@ class ScenarioTask:
             ball = _draw_ball(rng, box, robot)
         return Start(robot, ball, self.spec.opponent)
 
-    def start_pose(self, rng: np.random.Generator) -> Pose2D:
-        """The robot's start pose alone."""
-        return self.start(rng).robot
-
     def success(self, state: WorldState) -> bool:
         """The scenario's success test on the world state."""
         return self.test.holds(state)
@@ -237,10 +233,6 @@ class Explore:
         robot = (x, y, float(rng.uniform(-math.pi, math.pi)))
         ball = _draw_ball(rng, self._ball_box, robot) if self._ball_box is not None else None
         return Start(robot, ball, self._opponent)
-
-    def start_pose(self, rng: np.random.Generator) -> Pose2D:
-        """The robot's start pose alone."""
-        return self.start(rng).robot
 
     def success(self, state: WorldState) -> bool:
         """Never: the learning stage only gathers experience."""

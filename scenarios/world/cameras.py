@@ -134,10 +134,6 @@ class OmniCamera:
     def __init__(self, spec: OmniSpec) -> None:
         self.spec = spec
 
-    def radius(self, distance: float | np.ndarray) -> float | np.ndarray:
-        """Image radius (0 at the centre, 0.5 at the rim) of a point at this ground distance."""
-        return 0.5 * distance / (distance + self.spec.half_radius_distance)
-
     @staticmethod
     def pack(surfaces: Surfaces) -> np.ndarray:
         """`surfaces` as the sensing kernel reads them: (N, 3) rows [x, y, area]. The mirror sees a sample by its

@@ -113,8 +113,8 @@ def _polar_grid(size: int, half_radius_distance: float, max_range: float) -> tup
 def render_omni(cid: int, camera: OmniCamera, field: FieldSpec, x: float, y: float, heading: float) -> np.ndarray:
     """The omni camera's polar image (OMNI_SIZE^2 x 3, uint8) of a robot at (x, y, heading): forward is up.
 
-    Each pixel shows the carpet point that the mirror model (`OmniCamera.radius`) maps there, looked up in one
-    top-down render; pixels outside the mirror, or beyond its range, are black.
+    Each pixel shows the carpet point that the mirror model (r = 0.5 rho / (rho + rho_half), `cameras.py`) maps
+    there, looked up in one top-down render; pixels outside the mirror, or beyond its range, are black.
     """
     top, (x0, y0) = render_top(cid, field)
     fwd, left, inside = _polar_grid(OMNI_SIZE, camera.spec.half_radius_distance, camera.spec.max_range)

@@ -15,7 +15,7 @@ import pybullet as pb
 
 from scenarios.world.bodies import box_collision_array, collision_shape, visual_shape, visual_shape_array
 from scenarios.world.kicker import KickerSpec
-from scenarios.world.parts import BLACK, GREY, IDENTITY, WHITE, Part, Quat, Vec3, yaw_quaternion
+from scenarios.world.parts import BLACK, GREY, IDENTITY, WHITE, Part, Quat, Vec3, quaternion_yaw, yaw_quaternion
 
 N_ACTIONS = 9
 STOP = 4
@@ -190,6 +190,11 @@ class Robot:
             physicsClientId=self.cid,
         )
         self._action = action
+
+    def pose(self) -> tuple[float, float, float]:
+        """The planar pose (x, y, heading in rad)."""
+        (x, y, _), q = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
+        return (x, y, quaternion_yaw(q))
 
     def set_pose(self, x: float, y: float, heading: float) -> None:
         """Place the robot at rest on the ground at (x, y) facing `heading` (rad), wheels stopped."""

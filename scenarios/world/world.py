@@ -118,7 +118,7 @@ class SoccerWorld:
             assert self.guard is not None and self.ball is not None
             self.opponent.command(self.guard.act(self.opponent_pose(), self.ball_xy()))
         pb.stepSimulation(physicsClientId=self.cid)
-        if self.opponent is not None:
+        if self.opponent is not None and self.opponent_active:
             self.contact = bool(pb.getContactPoints(self.robot.body, self.opponent.body, physicsClientId=self.cid))
         self.steps += 1
 
@@ -168,8 +168,7 @@ class SoccerWorld:
     def opponent_pose(self) -> tuple[float, float, float]:
         """The opponent's planar pose (x, y, heading)."""
         assert self.opponent is not None, "this world has no opponent"
-        (x, y, _), q = pb.getBasePositionAndOrientation(self.opponent.body, physicsClientId=self.cid)
-        return (x, y, quaternion_yaw(q))
+        return self.opponent.pose()
 
     def place_opponent(self) -> None:
         """Bring the opponent into play at its guard point for the ball's current position."""
@@ -196,8 +195,7 @@ class SoccerWorld:
     # -- reading and moving bodies ----------------------------------------------------------------------------
     def robot_pose(self) -> tuple[float, float, float]:
         """The robot's planar pose (x, y, heading in rad)."""
-        (x, y, _), q = pb.getBasePositionAndOrientation(self.robot.body, physicsClientId=self.cid)
-        return (x, y, quaternion_yaw(q))
+        return self.robot.pose()
 
     def set_robot_pose(self, x: float, y: float, heading: float) -> None:
         """Teleport the robot to rest at (x, y) facing `heading`."""

@@ -9,7 +9,7 @@ import pytest
 
 import scenarios
 from scenarios.env import SoccerEnv
-from scenarios.world.cameras import OmniCamera, OmniSpec, PerspectiveCamera
+from scenarios.world.cameras import PerspectiveCamera
 from scenarios.world.sensors import Placement
 from scenarios.world.surfaces import Surfaces, box_surfaces
 
@@ -68,11 +68,16 @@ def test_omni_sees_the_goal_from_everywhere_on_the_field(env: SoccerEnv) -> None
 
 
 def test_omni_radius_grows_and_saturates() -> None:
-    cam = OmniCamera(OmniSpec())
-    r = [cam.radius(d) for d in (0.5, 1.0, 2.0, 4.0, 8.0)]
+    """The mirror model read off the ball, which the omni camera sees by its centre: straight ahead at distance d it
+    sits r(d) = 0.5 d / (d + 1 m) above the image centre."""
+    env = scenarios.make_env("shooting", seed=0)
+    ball = [v.name for v in env.obs_variables].index("ball_omni_y")
+    r = [0.5 - float(env.sensors.observe(0.0, 0.0, 0.0, Placement((d, 0.0)))[ball]) for d in (0.5, 1.0, 2.0, 2.8)]
+    env.close()
     assert r == sorted(r) and r[-1] < 0.5
-    assert r[1] == pytest.approx(0.25)  # half the rim radius at the half-radius distance
-    assert r[4] - r[3] < r[1] - r[0]  # resolution falls with distance
+    assert r[1] == pytest.approx(0.25, abs=1e-6)  # half the rim radius at the half-radius distance
+    assert r[0] == pytest.approx(0.5 / 3, abs=1e-6)
+    assert r[3] - r[2] < r[1] - r[0]  # resolution falls with distance
 
 
 def test_perspective_loses_a_goal_outside_its_field_of_view(env: SoccerEnv) -> None:
