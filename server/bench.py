@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import time
+from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
@@ -43,12 +44,20 @@ def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruc
     return auto_construction(recipe, env.variables, np.random.default_rng(seed))
 
 
-def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
-    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
+def _explorer(
+    scenario: str, seed: int, to_action: Callable[[Commands], int]
+) -> tuple[scenarios.SoccerEnv, AutoConstruction, EnvDriver]:
+    """`scenario`'s world, S3's construction on it and the driver between them, reset: the lab's learning stage."""
     env = scenarios.make_env(scenario, seed=seed)
     builder = _builder(env, scenario, seed)
-    driver = EnvDriver(env, env.named, lambda commands: commands[WHEELS])
+    driver = EnvDriver(env, env.named, to_action)
     driver.reset(seed=seed)
+    return env, builder, driver
+
+
+def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
+    """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
+    env, builder, driver = _explorer(scenario, seed, lambda commands: commands[WHEELS])
     t = time.perf_counter()
     driver.learn(builder, steps)
     rate = steps / (time.perf_counter() - t)
@@ -69,10 +78,8 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         actions.append(commands[WHEELS])
         return actions[-1]
 
-    env, replay = scenarios.make_env(S5, seed=seed), scenarios.make_env(S5, seed=seed)
-    builder = _builder(env, S5, seed)
-    driver = EnvDriver(env, env.named, taken)
-    driver.reset(seed=seed)
+    env, builder, driver = _explorer(S5, seed, taken)
+    replay = scenarios.make_env(S5, seed=seed)
     replay.reset(seed=seed)
     learning = physics = 0.0
     for k in range(chunks):
@@ -82,7 +89,8 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         learning += time.perf_counter() - t
         t = time.perf_counter()
         for a in actions[-n:]:
-            if replay.step_world(a)[3]:
+            _, success, failure, truncated = replay.step_world(a)
+            if success or failure or truncated:  # where the learning world's driver restarts too
                 replay.reset()
         physics += time.perf_counter() - t
     env.close()
@@ -147,7 +155,7 @@ def s3_stage_two_cores(steps: int = S3_STAGE_STEPS, seed: int = 0) -> dict[str, 
     return {
         "s3_stage_216k_wall_s": time.perf_counter() - t,
         "s3_stage_explore_wall_s": explored,
-        "s3_stage_steps_per_s_per_process": [rate_a, rate_b],
+        "s3_stage_steps_per_s_per_process": [round(rate_a, 1), round(rate_b, 1)],
         "s3_stage_transitions": int(layer.model.total),
         "s3_stage_bottom_modules": len(log),
     }
@@ -168,8 +176,6 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
     }
     out.update({k: (round(v, 2) if isinstance(v, float) else v) for k, v in s3_stage_two_cores(stage_steps).items()})
     out.update({k: (round(v, 1) if isinstance(v, float) else v) for k, v in bench_core.run().items()})
-    if isinstance(out["s3_stage_steps_per_s_per_process"], list):
-        out["s3_stage_steps_per_s_per_process"] = [round(r, 1) for r in out["s3_stage_steps_per_s_per_process"]]
     out["targets_met"] = {
         "pipeline_ratio>=0.9": out["pipeline_ratio"] >= 0.9,
         "learning_steps_per_s>=1500": out["learning_steps_per_s"] >= 1500,

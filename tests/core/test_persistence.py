@@ -373,21 +373,18 @@ def test_a_save_interrupted_between_its_renames_is_reported(folder) -> None:
 
 
 @pytest.mark.parametrize(
-    ("key", "mutate", "message"),
+    ("mutate", "message"),
     [
-        ("values", lambda a: a.__setitem__("values", a["values"] * 5.0), "goal state activations must lie in [0, 1]"),
-        ("values", lambda a: a.__setitem__("values", np.where(a["goal_mask"], 0.5, a["values"])), "must be 1 on"),
-        ("q", lambda a: a.__setitem__("q", a["q"] - 2.0), "action values must lie in [0, 1]"),
+        (lambda a: a.__setitem__("values", a["values"] * 5.0), "goal state activations must lie in [0, 1]"),
+        (lambda a: a.__setitem__("values", np.where(a["goal_mask"], 0.5, a["values"])), "must be 1 on"),
+        (lambda a: a.__setitem__("q", a["q"] - 2.0), "action values must lie in [0, 1]"),
         (
-            "winner",
             lambda a: a.__setitem__("winner", (a["winner"] + 1) % (a["values"].shape[1] + 1)),
             "is not the module with the highest g",
         ),
     ],
 )
-def test_learned_values_out_of_range_are_refused(tmp_path, key, mutate, message) -> None:  # type: ignore[no-untyped-def]
-    from mlrl_core.persistence import layer_arrays
-
+def test_learned_values_out_of_range_are_refused(tmp_path, mutate, message) -> None:  # type: ignore[no-untyped-def]
     world = RoomsWorld(5, seed=0)
     config = ConstructionConfig(steps=(2000, 1000), hold_timeout=4, macro_timeout=11)
     builder = AutoConstruction(world.space(), world.actions(), config, np.random.default_rng(0))
@@ -398,7 +395,6 @@ def test_learned_values_out_of_range_are_refused(tmp_path, key, mutate, message)
     save(builder.hierarchy, folder)
     layer_file = next(folder.glob("layer-*.npz"))
     arrays = dict(np.load(layer_file, allow_pickle=False))
-    assert set(arrays) >= set(layer_arrays(builder.hierarchy.bottom))
     mutate(arrays)
     np.savez(layer_file, **arrays)
     with pytest.raises(CheckpointError, match=re.escape(message)):

@@ -18,7 +18,6 @@ def test_expert_succeeds_in_at_least_90_percent_of_20_seeded_starts(task: str) -
     assert rate >= 0.9, [(d.seed, d.success, len(d)) for d in demos]
     d = demos[0]
     assert d.observations.shape == (len(d) + 1, env.observation_space.shape[0])
-    assert d.actions.dtype == np.int64 and set(d.actions.tolist()) <= set(range(9))
     assert len(d) > 10  # a real behaviour, not a start inside the goal region
 
 

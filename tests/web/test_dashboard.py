@@ -55,13 +55,12 @@ def test_dashboard_shows_status_and_lesson(page: Any, lab_server: LabServer) -> 
     def shown_total() -> str:
         return page.locator("#steps-total").inner_text().replace(",", "")
 
-    total = wait_for(
-        lambda: (n := lab_server.lab()["learning"]["steps_total"]) and shown_total() == str(n) and n,
+    wait_for(  # fails unless the page shows GET /api/lab's planned steps, a positive number
+        lambda: (n := lab_server.lab()["learning"]["steps_total"]) and shown_total() == str(n),
         15.0,
         "the page to show the planned steps of GET /api/lab",
         0.25,
     )
-    assert total > 0
 
 
 def test_viewer_iframe_shows_the_green_field(page: Any, lab_server: LabServer) -> None:
