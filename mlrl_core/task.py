@@ -115,6 +115,7 @@ class TaskRunner:
         self.reached = depth == len(self.targets)
         if self.reached:
             self.depth = -1
+            self.controller.commands = dict(self._rest)  # what is sent now, as the viewer and REST report it
             return dict(self._rest)
         if depth != self.depth:
             t = self.targets[depth]

@@ -78,6 +78,7 @@ def test_control_descends_from_the_top(rooms) -> None:
     assert levels[0] == top
     assert levels == sorted(levels, reverse=True)
     assert runner.act(obs) == {"move": world.actions().rest} and runner.reached
+    assert runner.controller.commands == {"move": world.actions().rest}  # what the viewer reports is what was sent
 
 
 def test_same_seed_same_hierarchy() -> None:
