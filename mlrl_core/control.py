@@ -181,7 +181,7 @@ class Controller:
 
     def _run(self, f: Frame, states: dict[str, int], commands: Commands) -> None:
         s, h = states[f.layer.id], f.hold
-        if h.step(s, reached=self._lower_reached(f, states)):
+        if h.step(s, reached=bool(f.children) and self._lower_reached(f, states)):
             if f.record and h.counted(s):
                 f.layer.observe(h.start, h.action, s)
             a = f.chooser.choose(s, self.rng, self._allowed(f, states))
@@ -230,7 +230,7 @@ class Controller:
 
     def _lower_reached(self, f: Frame, states: dict[str, int]) -> bool:
         """Whether every module that the frame activates has reached its goal."""
-        if f.hold.action < 0 or not f.children:
+        if f.hold.action < 0:
             return False
         pairs = zip(f.children, activated(f.layer, f.hold.action), strict=True)
         return all(c.layer.modules[k].reached(states[c.layer.id]) for c, (_, k) in pairs)

@@ -8,7 +8,9 @@ times per experiment, so it does one motor command, one physics step, the reads 
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -19,9 +21,21 @@ from mlrl_core import Variable
 from scenarios.scenario import Scenario, load_scenario
 from scenarios.tasks import Explore, Pose2D, ScenarioTask, Task, WorldState
 from scenarios.world.render import render_omni, render_perspective
-from scenarios.world.sensors import NO_PLACEMENT, Placement
+from scenarios.world.sensors import NO_PLACEMENT, Placement, Reading
 from scenarios.world.variants import WORLD_VARIANTS
-from scenarios.world.world import SoccerWorld
+from scenarios.world.world import SoccerWorld, WorldSave
+
+
+@dataclass(frozen=True)
+class EnvSave:
+    """A point of an episode to come back to (`SoccerEnv.save`)."""
+
+    world: WorldSave
+    task: Task
+    rng: np.random.Generator
+    """A copy of the env's generator (start poses)."""
+    sensor_rng: np.random.Generator | None
+    """A copy of the sensor noise generator; None while the sensors are perfect."""
 
 
 class SoccerEnv(gym.Env[np.ndarray, int]):
@@ -42,7 +56,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def __init__(
         self, scenario: str | Scenario = "navigation", render_mode: str | None = None, seed: int | None = None
     ) -> None:
-        """`seed` seeds the first `reset()` that gives none, and the action space."""
+        """`seed` seeds the first `reset()` when that gives none, and the action space."""
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode
@@ -83,7 +97,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         """One Variable per entry of the observation vector, `_seen` flags included."""
         return self.sensors.obs_variables
 
-    def named(self, obs: np.ndarray) -> dict[str, float]:
+    def named(self, obs: np.ndarray) -> Reading:
         """The observation's sensor variables by name; NaN where the object is not seen."""
         return self.sensors.named(obs)
 
@@ -92,8 +106,9 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         """Start an episode: of the task `options["task"]`, or of the learning stage when it is None or absent."""
-        if seed is None and self._default_seed is not None:
-            seed, self._default_seed = self._default_seed, None  # the constructor's seed, used once
+        if seed is None:
+            seed = self._default_seed
+        self._default_seed = None  # the constructor's seed is for the first reset only, given a seed or not
         super().reset(seed=seed)
         name = (options or {}).get("task")
         if name is None:
@@ -132,6 +147,22 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         failure = not success and self._task.failure(state)
         truncated = not (success or failure) and self.world.steps >= self._task.max_steps
         return state, success, failure, truncated
+
+    def save(self) -> EnvSave:
+        """The episode as it stands (world, task, random streams), to `restore` later; `discard` it when done."""
+        rngs = copy.deepcopy((self.np_random, self.sensors.noise_rng))
+        return EnvSave(self.world.save(), self._task, *rngs)
+
+    def restore(self, save: EnvSave) -> None:
+        """Go back to `save`: the same bodies, clock, task and random draws from there on."""
+        self.world.restore(save.world)
+        self._task = save.task
+        self.np_random, noise = copy.deepcopy((save.rng, save.sensor_rng))
+        self.sensors.seed(noise)
+
+    def discard(self, save: EnvSave) -> None:
+        """Free a save that will not be restored again."""
+        self.world.discard(save.world)
 
     def split_action(self, action: int) -> tuple[int, int]:
         """(wheel command 0-8, paddle level 0-2) of a flat action; the paddle level is 0 without a kicker."""
@@ -187,7 +218,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         if ball is None or not self._has_ball:
             return self.observation_at(*pose)
         state = WorldState(pose, ball)
-        placement = dataclasses.replace(self._placement(state), opponent=None)
+        placement = self._placement(state)._replace(opponent=None)
         return self.sensors.observe(*pose, placement)
 
     def set_robot_pose(self, x: float, y: float, heading_rad: float) -> None:

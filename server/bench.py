@@ -3,9 +3,9 @@
 - `learning_steps_per_s`: the S5 (`kicker`) world with its logical sensors and S3's learner (the automatic
   construction's bottom layer on the goal's perspective and omni centroids) choosing the actions: random wheel
   commands, each held a while, as S3's exploration does.
-- `physics_only_steps_per_s`: the same world replaying those same actions with no sensing and no learner
-  (`SoccerEnv.step_world`: physics, the true state, the task's tests). One trajectory for both, so the two differ
-  by exactly the sensors and the learner; they run in alternating chunks (`pipeline`).
+- `physics_only_steps_per_s`: the same world, rewound, replaying those same actions with no sensing and no learner
+  (`SoccerEnv.step_world`: physics, the true state, the task's tests). One world and one trajectory for both, so
+  the two differ by exactly the sensors and the learner; they run in alternating stretches (`pipeline`).
 - `pipeline_ratio`: the first over the second.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
@@ -68,9 +68,11 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
 def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float, list[int]]:
     """(learning, physics-only) control steps per second of the S5 world, and the actions taken.
 
-    Learning: sensing and S3's learner choose the actions, as the lab's experiment does. Physics only: a second
-    world replays those same actions through `SoccerEnv.step_world` (no sensors, no learner), so both follow one
-    trajectory. The two run in alternating chunks, so that a shared machine's drift in speed falls on both alike.
+    Learning: sensing and S3's learner choose the actions, as the lab's experiment does. Physics only: the same
+    world, rewound to where the stretch began (`SoccerEnv.save`/`restore`), replays those actions through
+    `SoccerEnv.step_world` (no sensors, no learner), then goes forward to where learning stopped. One world for
+    both, so the figures differ by the sensors and the learner only, not by where pybullet laid out two worlds
+    in memory (a few percent apart, measured); the stretches alternate, so a shared machine's drift falls on both.
     """
     actions: list[int] = []
 
@@ -79,22 +81,25 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         return actions[-1]
 
     env, builder, driver = _explorer(S5, seed, taken)
-    replay = scenarios.make_env(S5, seed=seed)
-    replay.reset(seed=seed)
     learning = physics = 0.0
     for k in range(chunks):
         n = steps * (k + 1) // chunks - steps * k // chunks
+        start = env.save()
         t = time.perf_counter()
         driver.learn(builder, n)
         learning += time.perf_counter() - t
+        end = env.save()
+        env.restore(start)
         t = time.perf_counter()
         for a in actions[-n:]:
-            _, success, failure, truncated = replay.step_world(a)
+            _, success, failure, truncated = env.step_world(a)
             if success or failure or truncated:  # where the learning world's driver restarts too
-                replay.reset()
+                env.reset()
         physics += time.perf_counter() - t
+        env.restore(end)
+        env.discard(start)
+        env.discard(end)
     env.close()
-    replay.close()
     return steps / learning, steps / physics, actions
 
 

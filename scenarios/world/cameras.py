@@ -4,13 +4,13 @@ The robot has a perspective camera with a wide-angle lens looking forward and an
 [paper §3]. Each logical sensor reports the image centroid (x, y) of an object's colour region, in [0, 1] with x to
 the right and y down, or None when the object is not seen.
 
-- `PerspectiveCamera` is a pinhole pitched down from the horizon. Points on faces turned away or outside the view
-  drop out, and the rest are weighted by their area in the image, so the centroid tracks the colour centroid of
-  the rendered image (`render.py` draws from the same camera). The ball and the opponent hide what stands behind.
+- `PerspectiveCamera` is a pinhole pitched down from the horizon. An object's region is the image of its faces
+  turned to the camera, inside the view, so the centroid tracks the colour centroid of the rendered image
+  (`render.py` draws from the same camera). The ball and the opponent hide what stands behind.
 - `OmniCamera` is a single-viewpoint mirror: the image radius grows with ground distance and saturates,
   r = 0.5 * rho / (rho + rho_half), up to a range limit; the robot's forward direction is up in the image.
 
-The cameras hold the models' constants and pack surface samples; `sensing.py` computes the centroids.
+The cameras hold the models' constants and pack the faces and their samples; `sensing.py` computes the centroids.
 """
 
 from __future__ import annotations
@@ -69,9 +69,9 @@ class PerspectiveCamera:
         """|X / Z| at the image's side edges."""
         self.v_max = 0.5 / self.ky
 
-    def pack(self, surfaces: Surfaces) -> Faces:
-        """`surfaces` grouped into plane faces, as the sensing kernel reads them (see `Faces`)."""
-        return Faces.of(surfaces, self.kx * self.ky)
+    def pack(self, surfaces: Surfaces, corners: np.ndarray | None = None) -> Faces:
+        """`surfaces` grouped into plane faces, as the sensing kernel reads them (see `Faces`); `corners` as there."""
+        return Faces.of(surfaces, self.kx * self.ky, corners)
 
     def frame(self, x: float, y: float, heading: float) -> tuple[np.ndarray, np.ndarray]:
         """The camera's eye (3,) and rotation (3, 3) whose rows are image right, image down and forward."""
@@ -89,7 +89,9 @@ class Faces:
 
     All samples of one face share its normal, so whether the face is turned to the camera and n.(e - p), the
     numerator of each sample's image area, are computed once per face; a face turned away, or wholly outside the
-    view, costs one test instead of one per sample. A curved surface (the ball) is one face per sample.
+    view, costs one test instead of one per sample. A flat face with known corners is measured exactly from them
+    (its image is a polygon) unless an occluder may hide part of it; its samples serve then. A curved surface (the
+    ball) is one face per sample.
     """
 
     samples: np.ndarray
@@ -99,10 +101,14 @@ class Faces:
     """(F, 8): each face's normal, n . p on its plane, and a sphere (centre, radius) round its samples."""
     spans: np.ndarray
     """(F, 2) int64: each face's [start, stop) of `samples`."""
+    corners: np.ndarray
+    """(F, 12): each face's four corners (x, y, z), in order round it; NaN where the face has none (a sample of a
+    curved surface)."""
 
     @staticmethod
-    def of(surfaces: Surfaces, f2: float) -> Faces:
-        """Group consecutive samples with one normal and plane into faces; `f2` scales the areas."""
+    def of(surfaces: Surfaces, f2: float, corners: np.ndarray | None = None) -> Faces:
+        """Group consecutive samples with one normal and plane into faces; `f2` scales the areas. `corners`
+        (F, 4, 3), one per face, make the faces flat polygons."""
         pts, nrm = surfaces.points, surfaces.normals
         offsets = np.einsum("ij,ij->i", pts, nrm)
         new = np.ones(len(pts), dtype=bool)
@@ -110,11 +116,36 @@ class Faces:
         starts = np.flatnonzero(new)
         lengths = np.diff(np.append(starts, len(pts))).tolist()
         face_spans = spans(lengths)
+        if corners is None:
+            flat = np.full((len(face_spans), 12), np.nan)
+        elif len(corners) != len(face_spans):
+            raise ValueError(f"{len(corners)} sets of corners for {len(face_spans)} faces")
+        else:
+            flat = np.asarray(corners, dtype=np.float64).reshape(len(face_spans), 12)
+        # Each face's sphere holds its samples and its corners: the face's image lies inside the sphere's.
         faces = np.array(
-            [(*nrm[a], offsets[a:b].mean(), *bounding_sphere(pts[a:b])) for a, b in face_spans.tolist()]
+            [
+                (*nrm[a], offsets[a:b].mean(), *bounding_sphere(_with_corners(pts[a:b], c)))
+                for (a, b), c in zip(face_spans.tolist(), flat, strict=True)
+            ]
         ).reshape(-1, 8)
         samples = np.column_stack([pts, surfaces.areas * f2]).T
-        return Faces(np.ascontiguousarray(samples, dtype=np.float64), faces, face_spans)
+        return Faces(np.ascontiguousarray(samples, dtype=np.float64), faces, face_spans, np.ascontiguousarray(flat))
+
+    def points(self) -> np.ndarray:
+        """(M, 3) every sample and corner, e.g. for a sphere round the whole."""
+        return _with_corners(self.samples[0:3].T, self.corners.ravel())
+
+    def where(self, keep: np.ndarray) -> Faces:
+        """Only the faces where `keep` (F,) is True, with their samples."""
+        kept = self.spans[keep]
+        index = np.concatenate([np.arange(a, b) for a, b in kept.tolist()]) if len(kept) else np.zeros(0, int)
+        return Faces(
+            np.ascontiguousarray(self.samples[:, index]),
+            np.ascontiguousarray(self.faces[keep]),
+            spans(np.diff(kept, axis=1).ravel().tolist()),
+            np.ascontiguousarray(self.corners[keep]),
+        )
 
     @staticmethod
     def stack(parts: list[Faces]) -> tuple[Faces, np.ndarray]:
@@ -124,8 +155,15 @@ class Faces:
             np.ascontiguousarray(np.hstack([p.samples for p in parts])),
             np.ascontiguousarray(np.vstack([p.faces for p in parts])),
             np.ascontiguousarray(np.vstack([p.spans + a for p, a in zip(parts, at, strict=True)])),
+            np.ascontiguousarray(np.vstack([p.corners for p in parts])),
         )
         return whole, spans([len(p.faces) for p in parts])
+
+
+def _with_corners(points: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """`points` (N, 3) and the corners (x, y, z, x, y, z, ...; NaN where none) together."""
+    c = corners.reshape(-1, 3)
+    return np.vstack([points, c[~np.isnan(c).any(axis=1)]])
 
 
 class OmniCamera:

@@ -82,11 +82,8 @@ class KickerSpec:
         """The hinge (paddle link origin) in the robot base frame."""
         return (self.hinge[0], self.hinge[1], self.z_centre - base_height)
 
-    def ball_in_pocket(self, forward: float, left: float) -> bool:
-        """Whether a ball centre at (forward, left) in the robot frame lies in the pocket."""
-        f0, f1, l0, l1 = self.catch_zone
-        return f0 <= forward <= f1 and l0 <= left <= l1
-
-    def closed(self, angle: float) -> bool:
-        """Whether the paddle stands closed enough that a ball in the pocket is held (past a quarter of the way)."""
-        return angle <= self.angles[1] / 4
+    @property
+    def closed_below(self) -> float:
+        """The paddle angle at or below which a ball in the pocket (`catch_zone`) is held: past a quarter of the way
+        to the catch angle."""
+        return self.angles[1] / 4

@@ -43,7 +43,8 @@ class GuardPolicy:
     def __init__(self, spec: OpponentSpec, mouth: tuple[float, float]) -> None:
         self.spec = spec
         self.mouth = mouth
-        self._fixed: tuple[float, float] | None = None
+        self.post: tuple[float, float] | None = None
+        """The point it holds, chosen at its start without `track_ball`; None: it follows the ball."""
 
     def guard_point(self, ball: tuple[float, float]) -> tuple[float, float]:
         """The point `guard_distance` from the goal mouth towards the ball."""
@@ -56,13 +57,13 @@ class GuardPolicy:
     def start_pose(self, ball: tuple[float, float]) -> Pose2D:
         """At the guard point, facing the ball; without `track_ball` that point stays its post."""
         gx, gy = self.guard_point(ball)
-        self._fixed = None if self.spec.track_ball else (gx, gy)
+        self.post = None if self.spec.track_ball else (gx, gy)
         return (gx, gy, math.atan2(ball[1] - gy, ball[0] - gx))
 
     def act(self, pose: Pose2D, ball: tuple[float, float]) -> int:
         """The wheel action (`a = 3 * left + right`) for this control step."""
         x, y, heading = pose
-        gx, gy = self._fixed if self._fixed is not None else self.guard_point(ball)
+        gx, gy = self.post if self.post is not None else self.guard_point(ball)
         if math.hypot(gx - x, gy - y) > self.spec.arrive_radius:
             err = wrap_angle(math.atan2(gy - y, gx - x) - heading)
             if abs(err) > 2.0:  # the point is behind: back up rather than turn round

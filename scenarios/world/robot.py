@@ -191,6 +191,12 @@ class Robot:
         )
         self._action = action
 
+    def forget_commands(self) -> None:
+        """Send the next wheel and paddle commands whatever the last ones were: pybullet keeps motor targets out of
+        its saved states, so after a restore the motors may run at another timeline's command."""
+        self._action = -1
+        self._paddle = -1
+
     def pose(self) -> tuple[float, float, float]:
         """The planar pose (x, y, heading in rad)."""
         (x, y, _), q = pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)

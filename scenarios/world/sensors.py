@@ -14,7 +14,9 @@ dropout, set per scenario, model a poorer colour tracker.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,7 +28,7 @@ from scenarios.world.field import FieldSpec
 from scenarios.world.kicker import KickerSpec
 from scenarios.world.opponent import OpponentSpec
 from scenarios.world.robot import RobotSpec
-from scenarios.world.surfaces import Surfaces, bounding_sphere, box_surfaces, spans, sphere_surfaces
+from scenarios.world.surfaces import bounding_sphere, box_corners, box_surfaces, spans, sphere_surfaces
 
 CAMERAS = ("persp", "omni")
 _CAMERA_DOC = {"persp": "perspective (wide-angle) image", "omni": "omni-directional image"}
@@ -50,9 +52,9 @@ class SensorSpec:
     """Add each object's omni distance and bearing (the S6 learner's variables)."""
 
 
-@dataclass(frozen=True)
-class Placement:
-    """Where the world's moving things are, beyond the robot: what the sensors need of the world state."""
+class Placement(NamedTuple):
+    """Where the world's moving things are, beyond the robot: what the sensors need of the world state (a tuple:
+    one is made every control step)."""
 
     ball: tuple[float, float] | None = None
     opponent: Pose2D | None = None
@@ -61,6 +63,32 @@ class Placement:
 
 
 NO_PLACEMENT = Placement()
+
+
+class Reading(Mapping[str, float]):
+    """One observation's sensor variables by name, NaN where the object is not seen. Each is looked up when read: a
+    learner reads a handful of the variables on every control step."""
+
+    __slots__ = ("_values", "_where")
+
+    def __init__(self, values: list[float], where: dict[str, tuple[int, int]]) -> None:
+        self._values = values
+        self._where = where
+        """name -> (index of the value, index of its `_seen` flag or -1)."""
+
+    def __getitem__(self, name: str) -> float:
+        i, seen = self._where[name]
+        values = self._values
+        return values[i] if seen < 0 or values[seen] > 0.5 else math.nan
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._where)
+
+    def __len__(self) -> int:
+        return len(self._where)
+
+    def __repr__(self) -> str:
+        return f"Reading({dict(self)!r})"
 
 
 class SensorRig:
@@ -80,12 +108,11 @@ class SensorRig:
         self.perspective = PerspectiveCamera(spec.perspective, robot.persp_camera)
         self.omni = OmniCamera(spec.omni)
         self.kicker: KickerSpec | None = robot.kicker
-        names, self._packed = _pack(self.perspective, spec, field, goals, ball, opponent)
-        """The kernel's fixed inputs, in the order of `sensing.observe`."""
+        names, self._packed = _pack(self.perspective, spec, field, goals, ball, opponent, robot.kicker)
+        """The kernel's fixed inputs, as `sensing.pack` lays them out."""
         self._clean = np.zeros((len(names), 2, 3))
         """No noise and no dropout: the kernel's `noise` input when the sensors are perfect."""
         self._clean[:, :, 2] = 1.0
-        self._n_sighted = (8 if spec.polar else 6) * len(names)
         self.noise_std = 0.0
         """Standard deviation of Gaussian noise on every seen centroid coordinate (image fractions)."""
         self.dropout = 0.0
@@ -93,8 +120,8 @@ class SensorRig:
         self._rng: np.random.Generator | None = None
         self.obs_variables: list[Variable] = []
         self.variables: list[Variable] = []
-        self._named: list[tuple[str, int, int]] = []
-        """(name, index, index of its `_seen` flag or -1) of each sensor variable, in declaration order."""
+        self._where: dict[str, tuple[int, int]] = {}
+        """name -> (index, index of its `_seen` flag or -1) of each sensor variable, in declaration order."""
         for name in names:
             self._declare_object(name)
         if self.kicker is not None:
@@ -117,7 +144,7 @@ class SensorRig:
             i = len(self.obs_variables)
             self.obs_variables += [xv, yv, sv]
             self.variables += [xv, yv]
-            self._named += [(xv.name, i, i + 2), (yv.name, i + 1, i + 2)]
+            self._where[xv.name], self._where[yv.name] = (i, i + 2), (i + 1, i + 2)
         if self.spec.polar:
             rng = self.spec.omni.max_range
             dv = Variable(f"{name}_dist", 0.0, rng, f"ground distance (m) to the {name}, read from the omni image")
@@ -127,18 +154,23 @@ class SensorRig:
             i = len(self.obs_variables)
             self.obs_variables += [dv, bv]
             self.variables += [dv, bv]
-            seen = self._named[-1][2]  # read from the omni image
-            self._named += [(dv.name, i, seen), (bv.name, i + 1, seen)]
+            seen = i - 1  # read from the omni image
+            self._where[dv.name], self._where[bv.name] = (i, seen), (i + 1, seen)
 
     def _declare_flat(self, v: Variable) -> None:
-        self._named.append((v.name, len(self.obs_variables), -1))
+        self._where[v.name] = (len(self.obs_variables), -1)
         self.obs_variables.append(v)
         self.variables.append(v)
 
     # -- reading --------------------------------------------------------------------------------------------
-    def seed(self, rng: np.random.Generator) -> None:
+    def seed(self, rng: np.random.Generator | None) -> None:
         """The generator that draws sensor noise and dropout (the env passes one per episode seed)."""
         self._rng = rng
+
+    @property
+    def noise_rng(self) -> np.random.Generator | None:
+        """The generator `seed` set, if any."""
+        return self._rng
 
     def observe(self, x: float, y: float, heading: float, placement: Placement = NO_PLACEMENT) -> np.ndarray:
         """The observation (float32, laid out as `obs_variables`) of a robot at (x, y, heading)."""
@@ -153,25 +185,13 @@ class SensorRig:
             if self.dropout > 0.0:
                 noise[:, :, 2] = self._rng.random((len(noise), 2)) >= self.dropout
         obs = np.empty(len(self.obs_variables), dtype=np.float32)
-        sensing.observe(self._packed, x, y, heading, bx, by, ox, oy, oh, noise, obs)
-        if self.kicker is not None:
-            obs[self._n_sighted], obs[self._n_sighted + 1] = self._kicker_state(x, y, heading, placement)
+        paddle = placement.paddle if placement.paddle is not None else 0.0
+        sensing.observe(*self._packed, x, y, heading, bx, by, ox, oy, oh, paddle, noise, obs)
         return obs
 
-    def _kicker_state(self, x: float, y: float, heading: float, placement: Placement) -> tuple[float, float]:
-        """(paddle angle, ball held)."""
-        assert self.kicker is not None
-        angle = placement.paddle if placement.paddle is not None else 0.0
-        if placement.ball is None or not self.kicker.closed(angle):
-            return angle, 0.0
-        dx, dy = placement.ball[0] - x, placement.ball[1] - y
-        c, s = math.cos(heading), math.sin(heading)
-        return angle, float(self.kicker.ball_in_pocket(c * dx + s * dy, -s * dx + c * dy))
-
-    def named(self, obs: np.ndarray) -> dict[str, float]:
+    def named(self, obs: np.ndarray) -> Reading:
         """The sensor variables of `obs` by name, NaN where the object is not seen."""
-        vals = obs.tolist()
-        return {name: vals[i] if s < 0 or vals[s] > 0.5 else math.nan for name, i, s in self._named}
+        return Reading(obs.tolist(), self._where)
 
 
 def _pack(
@@ -181,13 +201,15 @@ def _pack(
     goals: dict[str, str],
     ball: BallSpec | None,
     opponent: OpponentSpec | None,
-) -> tuple[list[str], tuple]:
+    kicker: KickerSpec | None,
+) -> tuple[list[str], tuple[np.ndarray, np.ndarray]]:
     """The objects' names (goals first, then the ball and the opponent) and the kernel's fixed inputs."""
     names, frames = list(goals), [sensing.WORLD] * len(goals)
     persp, omni = [], []
     for goal in goals.values():
         parts = field.goal_parts(field.goal(goal))
-        persp.append(cam.pack(_facing_somewhere(box_surfaces(parts, spec.persp_spacing), field, cam.mount[2])))
+        faces = cam.pack(box_surfaces(parts, spec.persp_spacing), box_corners(parts))
+        persp.append(faces.where(_facing_somewhere(faces, field, cam.mount[2])))
         omni.append(OmniCamera.pack(box_surfaces(parts, spec.omni_spacing)))
     opponent_box = None
     if ball is not None:
@@ -200,32 +222,36 @@ def _pack(
         lifted = type(body)(body.name, "box", body.size, body.color, (0.0, 0.0, r.base_height))
         names.append("opponent")
         frames.append(sensing.OPPONENT)
-        persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing)))
+        persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing), box_corners([lifted])))
         opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))
     faces, objects = Faces.stack(persp)
-    packed = (
-        faces.samples,
-        faces.faces,
-        faces.spans,
-        objects,
-        np.array(frames, dtype=np.int64),
-        np.array([bounding_sphere(p.samples[0:3].T) for p in persp]),
-        np.ascontiguousarray(np.vstack(omni)) if omni else np.zeros((0, 3)),
-        spans([len(o) for o in omni]),
-        sensing.rig(cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar),
+    packed = sensing.pack(
+        {
+            "samples": faces.samples,
+            "faces": faces.faces,
+            "corners": faces.corners,
+            "bounds": np.array([bounding_sphere(p.points()) for p in persp]),
+            "omni": np.vstack(omni) if omni else np.zeros((0, 3)),
+            "rig": sensing.rig(
+                cam, spec.omni, ball.radius if ball is not None else 0.0, opponent_box, spec.polar, kicker
+            ),
+            "face_spans": faces.spans,
+            "spans": objects,
+            "frames": np.array(frames, dtype=np.int64),
+            "omni_spans": spans([len(o) for o in omni]),
+        }
     )
     return names, packed
 
 
-def _facing_somewhere(surfaces: Surfaces, field: FieldSpec, height: float) -> Surfaces:
-    """Only the points on faces that some camera position over the field (or inside a goal) can face.
+def _facing_somewhere(faces: Faces, field: FieldSpec, height: float) -> np.ndarray:
+    """Which faces some camera position over the field (or inside a goal) can face.
 
-    The back of a goal's back panel, for one, never faces the camera; dropping such points makes every step cheaper.
+    The back of a goal's back panel, for one, never faces the camera; dropping such faces makes every step cheaper.
     """
     depth = max((g.depth for g in field.goals), default=0.0)
     hx, hy = field.half_length + depth, field.half_width
     corners = np.array([(sx * hx, sy * hy, height) for sx in (-1, 1) for sy in (-1, 1)])
     # n . (c - p) is linear in c, so over a rectangle of camera positions it peaks at a corner.
-    reach = (surfaces.normals @ corners.T - np.einsum("ij,ij->i", surfaces.normals, surfaces.points)[:, None]).max(1)
-    keep = reach > 0.0
-    return Surfaces(surfaces.points[keep], surfaces.normals[keep], surfaces.areas[keep])
+    reach = (faces.faces[:, :3] @ corners.T - faces.faces[:, 3:4]).max(axis=1)
+    return reach > 0.0

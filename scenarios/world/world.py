@@ -20,6 +20,18 @@ from scenarios.world.robot import N_ACTIONS, STOP, Robot, RobotSpec
 
 Pose = tuple[tuple[float, float, float], tuple[float, float, float, float]]
 
+
+@dataclass(frozen=True)
+class WorldSave:
+    """A point of the world to come back to (`SoccerWorld.save`): pybullet's saved state and the world's own."""
+
+    state: int
+    steps: int
+    contact: bool
+    opponent_active: bool
+    guard_post: tuple[float, float] | None
+
+
 CONTROL_PERIOD = 1.0 / 30.0
 """The paper's 33 ms camera cycle [paper]."""
 
@@ -140,6 +152,34 @@ class SoccerWorld:
         self.contact = False
         self._person = None
         self.steps = 0
+
+    def save(self) -> WorldSave:
+        """The world as it stands, to `restore` later (`discard` it when done: pybullet keeps it in memory).
+
+        Bullet's contact caches stay out of saved states, so both the world going on from here and a restored one
+        start without them: the same commands then move both alike."""
+        self._forget_contacts()
+        state = pb.saveState(physicsClientId=self.cid)
+        post = self.guard.post if self.guard is not None else None
+        return WorldSave(state, self.steps, self.contact, self.opponent_active, post)
+
+    def restore(self, save: WorldSave) -> None:
+        """Put every body back as it was at `save`; the episode clock too."""
+        pb.restoreState(save.state, physicsClientId=self.cid)
+        self._forget_contacts()
+        self.robot.forget_commands()
+        if self.opponent is not None:
+            self.opponent.forget_commands()
+            if not save.opponent_active:
+                self.opponent.command(STOP)
+        if self.guard is not None:
+            self.guard.post = save.guard_post
+        self.steps, self.contact, self.opponent_active = save.steps, save.contact, save.opponent_active
+        self._person = None
+
+    def discard(self, save: WorldSave) -> None:
+        """Free a save that will not be restored again."""
+        pb.removeState(save.state, physicsClientId=self.cid)
 
     def _forget_contacts(self) -> None:
         """Drop every cached contact of the movable bodies. restoreState keeps Bullet's contact caches, whose

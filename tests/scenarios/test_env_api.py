@@ -110,3 +110,12 @@ def test_make_env_seed_seeds_first_reset() -> None:
     assert a.reset(seed=11)[1]["robot"] == first
     a.close()
     b.close()
+
+
+def test_make_env_seed_is_for_the_first_reset_only() -> None:
+    # A first reset with its own seed uses that one; the constructor's is not kept back for the next reset, which
+    # would then start the second episode where the first began.
+    env = scenarios.make_env("navigation", seed=11)
+    first = env.reset(seed=11)[1]["robot"]
+    assert env.reset()[1]["robot"] != first
+    env.close()

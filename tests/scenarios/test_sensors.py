@@ -87,7 +87,8 @@ def test_perspective_loses_a_goal_outside_its_field_of_view(env: SoccerEnv) -> N
 
 
 def _oracle_persp(cam: PerspectiveCamera, samples: Surfaces, x: float, y: float, h: float, ball=None):  # type: ignore[no-untyped-def]
-    """The perspective model written out over every sample with numpy: no quick rejects, ball as a sphere."""
+    """The perspective model written out over every sample with numpy: no quick rejects, ball (x, y, radius) as a
+    sphere; the region's centroid and area, None when it is too small to be seen."""
     eye, rot = cam.frame(x, y, h)
     p, n, area = samples.points.T, samples.normals.T, samples.areas * cam.kx * cam.ky
     c = rot @ (p - eye[:, None])
@@ -103,39 +104,56 @@ def _oracle_persp(cam: PerspectiveCamera, samples: Surfaces, x: float, y: float,
     w = area * facing * inv**3 * keep
     if w.sum() < cam.min_area:
         return None
-    return (0.5 + cam.kx * (w @ u) / w.sum(), 0.5 + cam.ky * (w @ v) / w.sum())
+    return (0.5 + cam.kx * (w @ u) / w.sum(), 0.5 + cam.ky * (w @ v) / w.sum(), w.sum())
 
 
 @pytest.mark.parametrize("variant", ["navigation", "shooting"])
 def test_compiled_sensing_matches_the_model_written_out(variant: str) -> None:
-    """The kernel skips objects wholly out of view and occluders that cannot hide them; an oracle over every
-    sample, with the ball where it stands, must read the same goal centroid (to float32)."""
+    """The kernel measures each flat face exactly from its corners (and takes away, by samples, what the ball may
+    hide). The model written out over samples five times denser than the sensors' must agree with it; where it does
+    not (a face a few centimetres from the lens, seen from inside the goal), samples five times denser still must."""
     env = scenarios.make_env(variant, seed=0)
     env.reset(seed=0)
     field, cam = env.world.spec.field, env.sensors.perspective
+    parts = field.goal_parts(field.goal("blue"))
     spacing = env.sensors.spec.persp_spacing
-    samples = box_surfaces(field.goal_parts(field.goal("blue")), spacing)
+    dense, denser = box_surfaces(parts, spacing / 5), box_surfaces(parts, spacing / 25)
     ball = env.world.spec.ball
     rng = np.random.default_rng(3)
-    seen = hidden = 0
+    errors, refined, shifts = [], 0, []
     for _ in range(1500):
         x, y, h = rng.uniform(-3.0, 3.3), rng.uniform(-2.0, 2.0), rng.uniform(-4.0, 4.0)
-        placement = None
+        placement, occluder = Placement(), None
         if ball is not None:  # half the time on the line to the goal, where it can hide part of it
             t = rng.uniform(0.2, 0.9)
             bx, by = (x + t * (2.8 - x), y - t * y) if rng.random() < 0.5 else (rng.uniform(-2.8, 2.8), 0.0)
-            placement = Placement((float(bx), float(by)))
-        obs = env.sensors.observe(x, y, h, placement) if placement else env.sensors.observe(x, y, h)
-        want = _oracle_persp(cam, samples, x, y, h, (*placement.ball, ball.radius) if placement else None)
+            placement, occluder = Placement((float(bx), float(by))), (float(bx), float(by), ball.radius)
+        obs = env.sensors.observe(x, y, h, placement)
+        want = _oracle_persp(cam, dense, x, y, h, occluder)
+        error = _disagreement(obs, want)
+        if error > 0.01:
+            refined += 1
+            error = _disagreement(obs, _oracle_persp(cam, denser, x, y, h, occluder))
+            assert error <= 0.01, (x, y, h)
         if want is None:
-            assert obs[2] == 0.0
             continue
-        assert obs[2] == 1.0
-        assert obs[0] == pytest.approx(min(1.0, max(0.0, want[0])), abs=1e-6)
-        assert obs[1] == pytest.approx(min(1.0, max(0.0, want[1])), abs=1e-6)
-        seen += 1
-        if placement and _oracle_persp(cam, samples, x, y, h) != want:
-            hidden += 1
+        errors.append(error)
+        unhidden = _oracle_persp(cam, dense, x, y, h)
+        if occluder is not None and unhidden is not None:
+            shift = max(abs(want[k] - unhidden[k]) for k in (0, 1))
+            if shift > 5e-4:  # the ball hides part of the goal and moves its centroid
+                shifts.append((shift, error))
     env.close()
-    assert 300 < seen < 1300  # both branches were exercised
-    assert ball is None or hidden > 20  # and the ball hid part of the goal often enough to matter
+    assert 300 < len(errors) < 1300  # both branches were exercised
+    assert refined < 15 and np.percentile(errors, 99) < 0.01
+    # The ball's share is small (a few thousandths of the image), but the kernel follows it.
+    assert ball is None or (len(shifts) >= 10 and all(error < shift / 2 for shift, error in shifts))
+
+
+def _disagreement(obs: np.ndarray, want: tuple[float, float, float] | None) -> float:
+    """How far the observed goal centroid lies from the model's (image fractions); 1 when only one sees it."""
+    if (want is None) != (obs[2] == 0.0):
+        return 1.0
+    if want is None:
+        return 0.0
+    return max(abs(float(obs[k]) - min(1.0, max(0.0, want[k]))) for k in (0, 1))
