@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from mlrl_core import Layer, TaskRunner
+from mlrl_core import Layer
 from server.experiment import Experiment
 
 S3 = "navigation"
@@ -37,8 +37,7 @@ def hierarchy_overhead(exp: Experiment, episodes: int = 5) -> dict[str, Any]:
             recorded.append(dict(exp.driver.obs or {}))
             if exp.step_episode() is not None:
                 break
-    target = exp.world.named(exp.world.target_observation(TASK))
-    runner = TaskRunner(exp.hierarchy, target, None, np.random.default_rng(0))
+    runner = exp.task_runner(TASK, seed=0)
     t = time.perf_counter()
     for obs in recorded:
         runner.act(obs)

@@ -70,11 +70,16 @@ class Experiment:
             raise ValueError(f"unknown task {task!r}; scenario {self.scenario.name!r} has {self.task_names()}")
         if not self.learning_done:
             raise RuntimeError("the learning stage is not finished; tasks run on the built hierarchy")
-        target = self.world.named(self.world.target_observation(task))
-        near = self.scenario.hierarchy.task_near_steps  # its own holds, and its tie tolerance
-        self._runner = TaskRunner(self.hierarchy, target, None, np.random.default_rng(seed), near_steps=near)
+        self._runner = self.task_runner(task, seed)
         self.driver.reset(seed, {"task": task})
         self._episode_steps = 0
+
+    def task_runner(self, task: str, seed: int) -> TaskRunner:
+        """A runner of `task` on the hierarchy, as the lab runs tasks: the hierarchy's own holds and the scenario's
+        tolerance among near-best actions."""
+        target = self.world.named(self.world.target_observation(task))
+        near = self.scenario.hierarchy.task_near_steps
+        return TaskRunner(self.hierarchy, target, None, np.random.default_rng(seed), near_steps=near)
 
     def step_episode(self) -> dict[str, Any] | None:
         """One control step of the running episode; the result once it has ended."""
