@@ -341,7 +341,10 @@ def _persp_centroid(
                 reachable = (occluders & 1 and _may_hide(occ[0], bx, by, bz, faces[f, 7])) or (
                     occluders & 2 and _may_hide(occ[1], bx, by, bz, faces[f, 7])
                 )
-            w, wu, wv = _quad(corners[f], rot, eye) if whole else _polygon(corners[f], rot, eye, rig, space)
+            if whole or _within_view(faces[f, 4], faces[f, 5], faces[f, 6], faces[f, 7], rot, eye, rig):
+                w, wu, wv = _quad(corners[f], rot, eye)
+            else:
+                w, wu, wv = _polygon(corners[f], rot, eye, rig, space)
             tw += f2 * w
             tu += f2 * wu
             tv += f2 * wv
