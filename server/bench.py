@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import gc
 import multiprocessing as mp
 import time
 from collections.abc import Callable
@@ -81,6 +82,10 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         return actions[-1]
 
     env, builder, driver = _explorer(S5, seed, taken)
+    # The first full collection of the heap the imports left (50-80 ms, measured) would fall into one side at
+    # random, a few percent of its time: collect it now, and keep it out of later collections.
+    gc.collect()
+    gc.freeze()
     learning = physics = 0.0
     for k in range(chunks):
         n = steps * (k + 1) // chunks - steps * k // chunks
@@ -99,6 +104,7 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         env.restore(end)
         env.discard(start)
         env.discard(end)
+    gc.unfreeze()
     env.close()
     return steps / learning, steps / physics, actions
 
