@@ -19,6 +19,14 @@ from scenarios.scenario import Scenario
 WHEELS = wheel_actions().actuator
 
 
+def ended_by(info: dict[str, Any]) -> str:
+    """What ended an episode, from the env's last info: "success", "failure" (the task's failure test) or "time
+    limit"."""
+    if info["success"]:
+        return "success"
+    return "failure" if info.get("failure") else "time limit"
+
+
 class Experiment:
     """A scenario's world, its automatic construction (S3) and, once built, task runs on the hierarchy."""
 
@@ -88,7 +96,7 @@ class Experiment:
         ended, _, info = self.driver.step(self._runner)
         self._episode_steps += 1
         if ended:
-            return {"success": bool(info["success"]), "steps": self._episode_steps}
+            return {"success": bool(info["success"]), "steps": self._episode_steps, "ended_by": ended_by(info)}
         return None
 
     def run_episode(self, task: str, seed: int) -> dict[str, Any]:

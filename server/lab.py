@@ -280,7 +280,7 @@ class Lab:
                 case StructureMessage(structure=structure):
                     self._structure = structure
                 case TaskUpdate():
-                    episodes = [Episode(bool(e["success"]), int(e["steps"])) for e in msg.episodes]
+                    episodes = [Episode(bool(e["success"]), int(e["steps"]), str(e["ended_by"])) for e in msg.episodes]
                     self.tasks.update(msg.id, msg.status, episodes, msg.error)
                 case Fatal(error=error):
                     self._fatal = error

@@ -14,10 +14,12 @@ TaskStatus = Literal["queued", "running", "done", "failed"]
 
 @dataclass(frozen=True)
 class Episode:
-    """One finished episode of a task: did the success test hold, and after how many control steps."""
+    """One finished episode of a task: did the success test hold, after how many control steps, and what ended it."""
 
     success: bool
     steps: int
+    ended_by: str
+    """"success", "failure" (the task's failure test, e.g. touching the opponent) or "time limit"."""
 
 
 @dataclass(frozen=True)

@@ -214,7 +214,11 @@ class Worker:
             if self._stopping:
                 return None
             if result is not None:
-                return {"success": bool(result["success"]), "steps": int(result["steps"])}
+                return {
+                    "success": bool(result["success"]),
+                    "steps": int(result["steps"]),
+                    "ended_by": result["ended_by"],
+                }
             self._publish()
 
     # --- publishing -------------------------------------------------------------------------------------

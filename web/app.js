@@ -133,8 +133,11 @@ function describeRun(run) {
   const seconds = (episode.steps / 30).toFixed(1); // one control step is 1/30 s
   const select = $("task-select");
   const title = escapeHtml([...select.options].find((o) => o.value === run.task)?.text || run.task);
-  return episode.success
-    ? `<span class="ok">Succeeded:</span> ${title} in ${fmt(episode.steps)} control steps (${seconds} s of robot time).`
+  if (episode.success) {
+    return `<span class="ok">Succeeded:</span> ${title} in ${fmt(episode.steps)} control steps (${seconds} s of robot time).`;
+  }
+  return episode.ended_by === "failure"
+    ? `<span class="fail">Failed:</span> ${title}, its failure test held after ${fmt(episode.steps)} control steps (${seconds} s).`
     : `<span class="fail">Not done:</span> ${title}, time limit of ${fmt(episode.steps)} control steps reached.`;
 }
 

@@ -124,6 +124,10 @@ class EpisodeOut(BaseModel):
 
     success: bool
     steps: int
+    ended_by: Literal["success", "failure", "time limit"] = Field(
+        description="what ended it: the success test, the task's failure test (e.g. touching the opponent), or "
+        "its time limit"
+    )
 
 
 class TaskRunOut(BaseModel):
@@ -151,7 +155,7 @@ class TaskRunOut(BaseModel):
             episodes_requested=run.episodes_requested,
             seed=run.seed,
             realtime=run.realtime,
-            episodes=[EpisodeOut(success=e.success, steps=e.steps) for e in run.episodes],
+            episodes=[EpisodeOut(success=e.success, steps=e.steps, ended_by=e.ended_by) for e in run.episodes],
             success_rate=run.success_rate,
             error=run.error,
         )

@@ -131,6 +131,9 @@ def test_task_runs_to_done_with_episodes_and_success_rate(server: LabServer) -> 
     assert done["error"] is None
     assert len(done["episodes"]) == 2
     assert all(e["steps"] > 0 for e in done["episodes"])
+    assert all(
+        e["ended_by"] == ("success" if e["success"] else "time limit") for e in done["episodes"]
+    )  # no failure test
     assert done["success_rate"] == sum(e["success"] for e in done["episodes"]) / 2
     assert run["id"] in [r["id"] for r in server.get("/api/tasks").json()]
     assert server.wait_phase("ready")["task"] is None
