@@ -19,7 +19,7 @@ from gymnasium import spaces
 
 from mlrl_core import Variable
 from scenarios.scenario import Scenario, load_scenario
-from scenarios.tasks import Explore, Pose2D, ScenarioTask, Task, WorldState
+from scenarios.tasks import Explore, Pose2D, ScenarioTask, Start, Task, WorldState
 from scenarios.world.render import render_omni, render_perspective
 from scenarios.world.sensors import NO_PLACEMENT, Placement, Reading
 from scenarios.world.variants import WORLD_VARIANTS
@@ -118,7 +118,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         else:
             raise ValueError(f"options['task']: unknown task {name!r}; allowed: {sorted(self.tasks)} or None")
         self.world.reset()
-        start = self._task.start(self.np_random)
+        start = self._start()
         self.world.set_robot_pose(*start.robot)
         if start.ball is not None:
             self.world.set_ball_position(*start.ball)
@@ -128,6 +128,16 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
             self.sensors.seed(np.random.default_rng(self.np_random.integers(2**63)))
         state = self._state(start.robot)
         return self.sensors.observe(*start.robot, self._placement(state)), self._info(state, False, False)
+
+    def _start(self) -> Start:
+        """The task's start, drawn again while the opponent's guard point would fall on the ball or the robot."""
+        for _ in range(100):
+            start = self._task.start(self.np_random)
+            if not start.opponent or start.ball is None:
+                return start
+            if self.world.opponent_start_clear(start.robot[:2], start.ball):
+                return start
+        raise RuntimeError(f"task {self._task.name!r}: no start in 100 draws leaves the opponent clear")
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (1/30 s); see the class for the action's layout."""

@@ -7,6 +7,7 @@ This is the dm_control "physics" half: it answers questions about bodies and mov
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
 import pybullet as pb
@@ -31,6 +32,9 @@ class WorldSave:
     opponent_active: bool
     guard_post: tuple[float, float] | None
 
+
+START_GAP = 0.1
+"""Metres kept free between the opponent's body and the ball or the robot when it is brought into play."""
 
 CONTROL_PERIOD = 1.0 / 30.0
 """The paper's 33 ms camera cycle [paper]."""
@@ -215,6 +219,19 @@ class SoccerWorld:
         assert self.opponent is not None and self.guard is not None and self.ball is not None
         self.opponent.set_pose(*self.guard.start_pose(self.ball_xy()))
         self.opponent_active = True
+
+    def opponent_start_clear(self, robot: tuple[float, float], ball: tuple[float, float]) -> bool:
+        """Whether the opponent, brought into play at its guard point for `ball`, would stand clear of the ball and
+        of a robot at `robot`: a ball near the guarded goal pulls the guard point onto it."""
+        opponent, ball_spec = self.spec.opponent, self.spec.ball
+        assert opponent is not None and ball_spec is not None and self.guard is not None
+        reach = math.hypot(*opponent.robot.body_size[:2]) / 2
+        own = math.hypot(*self.spec.robot.body_size[:2]) / 2
+        gx, gy = self.guard.guard_point(ball)
+        return (
+            math.hypot(gx - ball[0], gy - ball[1]) >= reach + ball_spec.radius + START_GAP
+            and math.hypot(gx - robot[0], gy - robot[1]) >= reach + own + START_GAP
+        )
 
     def park_opponent(self) -> None:
         """Take the opponent out of play: it waits behind the end wall."""

@@ -80,3 +80,18 @@ def test_opponent_contact_fails_the_task_and_ball_starts_clear_of_the_robot() ->
         assert start.opponent and start.ball is not None
         assert math.dist(start.robot[:2], start.ball) >= 0.5
         assert -0.5 <= start.ball[0] <= 0.5
+
+
+def test_the_opponent_starts_clear_of_the_ball_and_the_robot() -> None:
+    # A ball drawn near the guarded goal pulls the guard point onto it (47 of 400 learning-stage starts did so, and
+    # 19 put the opponent on the robot); such starts are drawn again.
+    env = scenarios.make_env("coach", seed=0)
+    for k in range(200):
+        for options in (None, {"task": "shoot_past_opponent"}):
+            env.reset(seed=k, options=options)
+            w = env.world
+            assert w.opponent_active
+            ox, oy, _ = w.opponent_pose()
+            assert math.dist((ox, oy), w.ball_xy()) > 0.35
+            assert math.dist((ox, oy), w.robot_pose()[:2]) > 0.5
+    env.close()
