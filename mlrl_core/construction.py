@@ -100,6 +100,8 @@ class Progress:
 
     steps_done: int
     steps_total: int
+    """The steps the stage plans; once it is done, the steps it took (it ends early when a layer holds one
+    module)."""
     level: int
     levels_built: int
     done: bool
@@ -132,7 +134,8 @@ class AutoConstruction:
 
     @property
     def progress(self) -> Progress:
-        return Progress(self.steps_done, self._steps_total, self.level, len(self.hierarchy.levels) - 1, self.done)
+        total = self.steps_done if self.done else self._steps_total
+        return Progress(self.steps_done, total, self.level, len(self.hierarchy.levels) - 1, self.done)
 
     def act(self, obs: Observation) -> Commands:
         """The exploring motor command for this control step; builds the level once its budget is spent."""

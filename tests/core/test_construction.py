@@ -111,6 +111,10 @@ def test_progress_counts_steps() -> None:
         obs = world.step(builder.act(obs))
     p = builder.progress
     assert (p.steps_done, p.steps_total, p.level, p.done) == (500, 40_000, 1, False)
+    while not builder.done:
+        obs = world.step(builder.act(obs))
+    p = builder.progress
+    assert p.done and p.steps_total == p.steps_done  # the total it planned gives way to what it took
 
 
 def test_bad_config_is_named() -> None:
