@@ -76,10 +76,12 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
     in memory (a few percent apart, measured); the stretches alternate, so a shared machine's drift falls on both.
     """
     actions: list[int] = []
+    record = actions.append
 
-    def taken(commands: Commands) -> int:
-        actions.append(commands[WHEELS])
-        return actions[-1]
+    def taken(commands: Commands) -> int:  # the lab's own map, plus one append: what the replay needs
+        a = commands[WHEELS]
+        record(a)
+        return a
 
     env, builder, driver = _explorer(S5, seed, taken)
     # The first full collection of the heap the imports left (50-80 ms, measured) would fall into one side at
