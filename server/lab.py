@@ -276,7 +276,10 @@ class Lab:
                 return
             match msg:
                 case SnapshotMessage(snapshot=snapshot):
-                    self._snapshot = snapshot
+                    # The viewer offers the tasks by title; the lab, not the worker, has the scenario file read.
+                    assert self._scenario is not None
+                    tasks = {name: spec.title for name, spec in self._scenario.tasks.items()}
+                    snapshot = self._snapshot = {**snapshot, "tasks": tasks}
                 case StructureMessage(structure=structure):
                     self._structure = structure
                 case TaskUpdate():
@@ -285,7 +288,7 @@ class Lab:
                 case Fatal(error=error):
                     self._fatal = error
         if isinstance(msg, SnapshotMessage):
-            self._notify(self._snapshot_listeners, msg.snapshot)
+            self._notify(self._snapshot_listeners, snapshot)
         elif isinstance(msg, StructureMessage):
             self._notify(self._structure_listeners, msg.structure)
 

@@ -168,7 +168,7 @@ class Viewer:
 
     def _push_panels(self, snapshot: Mapping[str, Any] | None, structure: Mapping[str, Any] | None) -> None:
         snapshot = snapshot or {}
-        if snapshot.get("scenario"):
-            self._panels.show_tasks(str(snapshot["scenario"]))
+        if snapshot.get("tasks") is not None:
+            self._panels.show_tasks(snapshot["tasks"])
         self._panels.show_progress(str(snapshot.get("phase", "idle")), snapshot.get("learning") or {})
         self._panels.show_hierarchy(structure, snapshot.get("activations"))

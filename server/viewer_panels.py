@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 import viser
 
-import scenarios
 from server.viewer_graph import activation_bars_html, layer_graph_html
 
 Command = tuple[str, str]
@@ -99,7 +98,6 @@ class ViewerPanels:
         self.learning_button.on_click(lambda _: self._press(("learning", self._learning_command)))
         self._tasks: dict[str, str] = {}
         """Task titles shown in the dropdown, to the task names of the loaded scenario."""
-        self._scenario = ""
         self.task_button.on_click(lambda _: self._run_chosen_task())
 
     def _run_chosen_task(self) -> None:
@@ -109,12 +107,12 @@ class ViewerPanels:
         else:
             self._press(("task", task))
 
-    def show_tasks(self, scenario: str) -> None:
-        """Offer the tasks of `scenario` (when it changed)."""
-        if scenario == self._scenario:
+    def show_tasks(self, tasks: Mapping[str, str]) -> None:
+        """Offer the loaded scenario's tasks, given as name -> title (when they changed)."""
+        by_title = {title: name for name, title in tasks.items()}
+        if by_title == self._tasks:
             return
-        self._scenario = scenario
-        self._tasks = {spec.title: name for name, spec in scenarios.load_scenario(scenario).tasks.items()}
+        self._tasks = by_title
         titles = tuple(self._tasks) or ("(no tasks)",)
         self.task_choice.options = titles
         self.task_choice.value = titles[0]

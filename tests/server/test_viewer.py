@@ -232,7 +232,7 @@ def test_activation_widgets_show_every_module(viewer: Viewer, probe: ViserProbe)
 def test_buttons_send_commands(viewer: Viewer, probe: ViserProbe) -> None:
     received: list[tuple[str, str]] = []
     viewer.on_command(received.append)
-    viewer.update({"scenario": "navigation", "phase": "idle", "learning": {}})
+    viewer.update({"scenario": "navigation", "tasks": {"reach_goal_front": "Reach the goal"}, "phase": "idle"})
     probe.wait_for(
         lambda m: m["type"] == "GuiUpdateMessage" and "Reach the goal" in str(m.get("updates", {}).get("options")),
         "the scenario's tasks in the dropdown",
