@@ -104,6 +104,11 @@ class Parallel:
 ActionSpace = Primitive | Modules | Parallel
 
 
+def groups_of(actions: ActionSpace) -> tuple[Group, ...]:
+    """The groups a parallel action space chooses in at once; any other space is its own single group."""
+    return actions.groups if isinstance(actions, Parallel) else (actions,)
+
+
 def wheel_labels(levels: Sequence[str] = ("-", "0", "+")) -> tuple[str, ...]:
     """Labels of the 3x3 wheel commands, left level first: ("-,-", "-,0", ...)."""
     return tuple(f"{left},{right}" for left in levels for right in levels)

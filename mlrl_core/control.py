@@ -14,7 +14,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .actions import Modules, Parallel, Primitive
+from .actions import Modules, Parallel, Primitive, groups_of
 from .hierarchy import Hierarchy
 from .hold import MacroHold, Timeouts
 from .layer import Layer
@@ -203,8 +203,7 @@ class Controller:
 
     def _allowed(self, f: Frame, states: dict[str, int]) -> np.ndarray | None:
         """Activating lower modules that all stand in their goals already would do nothing, so it is not offered."""
-        acts = f.layer.actions
-        groups = acts.groups if isinstance(acts, Parallel) else (acts,)
+        groups = groups_of(f.layer.actions)
         reached = [self._group_reached(g, states) for g in groups]
         if all(r is None for r in reached):
             return None
@@ -240,9 +239,7 @@ def rest_commands(hierarchy: Hierarchy) -> Commands:
     """The motor commands held once a task's target is reached: each actuator's rest command."""
     out: Commands = {}
     for layer in hierarchy.layers:
-        acts = layer.actions
-        groups = acts.groups if isinstance(acts, Parallel) else (acts,)
-        for g in groups:
+        for g in groups_of(layer.actions):
             if isinstance(g, Primitive):
                 out.setdefault(g.actuator, g.rest)
     return out

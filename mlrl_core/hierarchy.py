@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .actions import Modules, Parallel, Primitive
+from .actions import Modules, Primitive, groups_of
 from .activation import Activation
 from .hold import Timeouts
 from .layer import Layer
@@ -157,5 +157,4 @@ class Hierarchy:
 
 def activated_ids(layer: Layer) -> list[str]:
     """Ids of the lower modules that `layer`'s actions can activate."""
-    groups = layer.actions.groups if isinstance(layer.actions, Parallel) else (layer.actions,)
-    return [m.id for g in groups if not isinstance(g, Primitive) for m in g.modules]
+    return [m.id for g in groups_of(layer.actions) if not isinstance(g, Primitive) for m in g.modules]

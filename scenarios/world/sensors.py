@@ -91,6 +91,62 @@ class Reading(Mapping[str, float]):
         return f"Reading({dict(self)!r})"
 
 
+def object_names(goals: dict[str, str], ball: bool, opponent: bool) -> list[str]:
+    """The sensed objects in the observation's order: the goals, then the ball and the opponent."""
+    return [*goals, *(["ball"] if ball else []), *(["opponent"] if opponent else [])]
+
+
+class SensorLayout:
+    """What the sensors report, without computing anything: one Variable per entry of the observation vector, and
+    where each named variable and its `_seen` flag lie. Cheap to build, e.g. to check a scenario's variables."""
+
+    def __init__(self, objects: list[str], spec: SensorSpec, kicker: KickerSpec | None) -> None:
+        self.spec = spec
+        self.obs_variables: list[Variable] = []
+        self.variables: list[Variable] = []
+        """The named sensor variables (no `_seen` flags), e.g. goal_persp_x ... goal_omni_y."""
+        self.where: dict[str, tuple[int, int]] = {}
+        """name -> (index, index of its `_seen` flag or -1) of each sensor variable, in declaration order."""
+        for name in objects:
+            self._declare_object(name)
+        if kicker is not None:
+            lo, hi = min(kicker.angles) - 0.5, max(kicker.angles) + 0.5
+            self._declare_flat(
+                Variable("paddle_angle", lo, hi, "kicking device angle (rad), 0 home, < 0 catch, > 0 kick")
+            )
+            self._declare_flat(
+                Variable("ball_held", 0.0, 1.0, "1 if the ball is in the pocket and the paddle is closed")
+            )
+
+    def _declare_object(self, name: str) -> None:
+        for cam in CAMERAS:
+            base = f"{name}_{cam}"
+            where = f"{name}'s centroid in the {_CAMERA_DOC[cam]}"
+            xv = Variable(f"{base}_x", 0.0, 1.0, f"x of the {where}, 0 = left edge, 1 = right edge")
+            yv = Variable(f"{base}_y", 0.0, 1.0, f"y of the {where}, 0 = top edge, 1 = bottom edge")
+            sv = Variable(f"{base}_seen", 0.0, 1.0, f"1 if the {name} is in the {_CAMERA_DOC[cam]}")
+            i = len(self.obs_variables)
+            self.obs_variables += [xv, yv, sv]
+            self.variables += [xv, yv]
+            self.where[xv.name], self.where[yv.name] = (i, i + 2), (i + 1, i + 2)
+        if self.spec.polar:
+            rng = self.spec.omni.max_range
+            dv = Variable(f"{name}_dist", 0.0, rng, f"ground distance (m) to the {name}, read from the omni image")
+            bv = Variable(
+                f"{name}_bearing", -math.pi, math.pi, f"bearing (rad, left > 0) of the {name} in the omni image"
+            )
+            i = len(self.obs_variables)
+            self.obs_variables += [dv, bv]
+            self.variables += [dv, bv]
+            seen = i - 1  # read from the omni image
+            self.where[dv.name], self.where[bv.name] = (i, seen), (i + 1, seen)
+
+    def _declare_flat(self, v: Variable) -> None:
+        self.where[v.name] = (len(self.obs_variables), -1)
+        self.obs_variables.append(v)
+        self.variables.append(v)
+
+
 class SensorRig:
     """Computes the observation vector from the robot's planar pose and the placement of the ball and opponent."""
 
@@ -107,7 +163,6 @@ class SensorRig:
         self.spec = spec
         self.perspective = PerspectiveCamera(spec.perspective, robot.persp_camera)
         self.omni = OmniCamera(spec.omni)
-        self.kicker: KickerSpec | None = robot.kicker
         names, self._packed = _pack(self.perspective, spec, field, goals, ball, opponent, robot.kicker)
         """The kernel's fixed inputs, as `sensing.pack` lays them out."""
         self._clean = np.zeros((len(names), 2, 3))
@@ -118,49 +173,8 @@ class SensorRig:
         self.dropout = 0.0
         """Probability that a seen object reads as unseen in one camera at one step."""
         self._rng: np.random.Generator | None = None
-        self.obs_variables: list[Variable] = []
-        self.variables: list[Variable] = []
-        self._where: dict[str, tuple[int, int]] = {}
-        """name -> (index, index of its `_seen` flag or -1) of each sensor variable, in declaration order."""
-        for name in names:
-            self._declare_object(name)
-        if self.kicker is not None:
-            lo, hi = min(self.kicker.angles) - 0.5, max(self.kicker.angles) + 0.5
-            self._declare_flat(
-                Variable("paddle_angle", lo, hi, "kicking device angle (rad), 0 home, < 0 catch, > 0 kick")
-            )
-            self._declare_flat(
-                Variable("ball_held", 0.0, 1.0, "1 if the ball is in the pocket and the paddle is closed")
-            )
-
-    # -- declaration ----------------------------------------------------------------------------------------
-    def _declare_object(self, name: str) -> None:
-        for cam in CAMERAS:
-            base = f"{name}_{cam}"
-            where = f"{name}'s centroid in the {_CAMERA_DOC[cam]}"
-            xv = Variable(f"{base}_x", 0.0, 1.0, f"x of the {where}, 0 = left edge, 1 = right edge")
-            yv = Variable(f"{base}_y", 0.0, 1.0, f"y of the {where}, 0 = top edge, 1 = bottom edge")
-            sv = Variable(f"{base}_seen", 0.0, 1.0, f"1 if the {name} is in the {_CAMERA_DOC[cam]}")
-            i = len(self.obs_variables)
-            self.obs_variables += [xv, yv, sv]
-            self.variables += [xv, yv]
-            self._where[xv.name], self._where[yv.name] = (i, i + 2), (i + 1, i + 2)
-        if self.spec.polar:
-            rng = self.spec.omni.max_range
-            dv = Variable(f"{name}_dist", 0.0, rng, f"ground distance (m) to the {name}, read from the omni image")
-            bv = Variable(
-                f"{name}_bearing", -math.pi, math.pi, f"bearing (rad, left > 0) of the {name} in the omni image"
-            )
-            i = len(self.obs_variables)
-            self.obs_variables += [dv, bv]
-            self.variables += [dv, bv]
-            seen = i - 1  # read from the omni image
-            self._where[dv.name], self._where[bv.name] = (i, seen), (i + 1, seen)
-
-    def _declare_flat(self, v: Variable) -> None:
-        self._where[v.name] = (len(self.obs_variables), -1)
-        self.obs_variables.append(v)
-        self.variables.append(v)
+        layout = SensorLayout(names, spec, robot.kicker)
+        self.obs_variables, self.variables, self._where = layout.obs_variables, layout.variables, layout.where
 
     # -- reading --------------------------------------------------------------------------------------------
     def seed(self, rng: np.random.Generator | None) -> None:
@@ -203,8 +217,9 @@ def _pack(
     opponent: OpponentSpec | None,
     kicker: KickerSpec | None,
 ) -> tuple[list[str], tuple[np.ndarray, np.ndarray]]:
-    """The objects' names (goals first, then the ball and the opponent) and the kernel's fixed inputs."""
-    names, frames = list(goals), [sensing.WORLD] * len(goals)
+    """The objects' names (`object_names`) and the kernel's fixed inputs."""
+    names = object_names(goals, ball is not None, opponent is not None)
+    frames = [sensing.WORLD] * len(goals)
     persp, omni = [], []
     for goal in goals.values():
         parts = field.goal_parts(field.goal(goal))
@@ -213,14 +228,12 @@ def _pack(
         omni.append(OmniCamera.pack(box_surfaces(parts, spec.omni_spacing)))
     opponent_box = None
     if ball is not None:
-        names.append("ball")
         frames.append(sensing.BALL)
         persp.append(cam.pack(sphere_surfaces(ball.radius, (0.0, 0.0, ball.radius), spec.ball_points)))
     if opponent is not None:
         r = opponent.robot
         body = [p for p in r.parts()["base"] if p.name == "robot_body"][0]
         lifted = type(body)(body.name, "box", body.size, body.color, (0.0, 0.0, r.base_height))
-        names.append("opponent")
         frames.append(sensing.OPPONENT)
         persp.append(cam.pack(box_surfaces([lifted], spec.persp_spacing), box_corners([lifted])))
         opponent_box = (r.base_height, *(0.5 * d for d in r.body_size))

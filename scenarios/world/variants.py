@@ -20,7 +20,7 @@ from scenarios.world.kicker import KickerSpec
 from scenarios.world.opponent import OpponentSpec
 from scenarios.world.parts import YELLOW
 from scenarios.world.robot import RobotSpec
-from scenarios.world.sensors import SensorRig, SensorSpec
+from scenarios.world.sensors import SensorLayout, SensorRig, SensorSpec, object_names
 from scenarios.world.world import PhysicsSpec, WorldSpec
 
 
@@ -40,8 +40,10 @@ class WorldVariant:
         return SensorRig(w.field, w.robot, self.sensors, dict(self.sighted_goals), w.ball, w.opponent)
 
     def variables(self) -> list[Variable]:
-        """The sensor variables the learner sees in this world."""
-        return self.sensor_rig().variables
+        """The sensor variables the learner sees in this world (declared only: no surfaces are packed)."""
+        w = self.world
+        objects = object_names(dict(self.sighted_goals), w.ball is not None, w.opponent is not None)
+        return SensorLayout(objects, self.sensors, w.robot.kicker).variables
 
 
 FULL_FIELD = FieldSpec(
