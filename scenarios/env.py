@@ -141,13 +141,12 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
 
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (1/30 s); see the class for the action's layout."""
-        state, success, failure, truncated = self.step_world(action)
-        obs = self.sensors.observe(*state.robot, self._placement(state))
-        return obs, float(success), success or failure, truncated, self._info(state, success, failure)
+        state, reward, terminated, truncated, info = self.step_world(action)
+        return self.sensors.observe(*state.robot, self._placement(state)), reward, terminated, truncated, info
 
-    def step_world(self, action: int) -> tuple[WorldState, bool, bool, bool]:
-        """`step` without the sensors: the physics, the true world state and the task's tests, as
-        (state, success, failure, truncated). `mlrl-lab bench` measures sensing and learning against it."""
+    def step_world(self, action: int) -> tuple[WorldState, float, bool, bool, dict[str, Any]]:
+        """`step` without the sensors: the physics, the true world state, the task's tests and the info, as
+        (state, reward, terminated, truncated, info). `mlrl-lab bench` measures sensing and learning against it."""
         a = int(action)
         if not 0 <= a < self.n_actions:
             raise ValueError(f"action must be in [0, {self.n_actions}), got {action!r}")
@@ -156,7 +155,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         success = self._task.success(state)
         failure = not success and self._task.failure(state)
         truncated = not (success or failure) and self.world.steps >= self._task.max_steps
-        return state, success, failure, truncated
+        return state, float(success), success or failure, truncated, self._info(state, success, failure)
 
     def save(self) -> EnvSave:
         """The episode as it stands (world, task, random streams), to `restore` later; `discard` it when done."""
@@ -191,7 +190,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
             return NO_PLACEMENT
         w = self.world
         opponent = w.opponent_pose() if self._has_opponent and w.opponent_active else None
-        paddle = w.paddle_angle() if self._has_kicker else None
+        paddle = w.robot.paddle_angle() if self._has_kicker else None
         return Placement(state.ball, opponent, paddle)
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]

@@ -4,8 +4,9 @@
   construction's bottom layer on the goal's perspective and omni centroids) choosing the actions: random wheel
   commands, each held a while, as S3's exploration does.
 - `physics_only_steps_per_s`: the same world, rewound, replaying those same actions with no sensing and no learner
-  (`SoccerEnv.step_world`: physics, the true state, the task's tests). One world and one trajectory for both, so
-  the two differ by exactly the sensors and the learner; they run in alternating stretches (`pipeline`).
+  (`SoccerEnv.step_world`: physics, the true state, the task's tests, Gymnasium's info). One world and one
+  trajectory for both, so the two differ by exactly the sensors and the learner; they run in alternating
+  stretches (`pipeline`).
 - `pipeline_ratio`: the first over the second.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
@@ -99,8 +100,8 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
         env.restore(start)
         t = time.perf_counter()
         for a in actions[-n:]:
-            _, success, failure, truncated = env.step_world(a)
-            if success or failure or truncated:  # where the learning world's driver restarts too
+            _, _, terminated, truncated, _ = env.step_world(a)
+            if terminated or truncated:  # where the learning world's driver restarts too
                 env.reset()
         physics += time.perf_counter() - t
         env.restore(end)
