@@ -28,6 +28,48 @@ MODES: tuple[Mode, ...] = ("winner", "pattern", "multiplicative", "complementary
 MAX_PATTERN_STATES = 1 << 20
 
 
+class ShapeError(ValueError):
+    """An activation state space that cannot be made; `field` names the argument at fault."""
+
+    def __init__(self, field: str, problem: str) -> None:
+        self.field = field
+        self.problem = problem
+        super().__init__(f"{field}: {problem}")
+
+
+def check_shape(mode: str, n_sources: int, levels: int, threshold: float | None, cuts: tuple[float, ...] | None) -> int:
+    """The number of levels an activation space of this shape has, after the checks both `Activation` and its
+    recipe (`ActivationSpec`) make; raises `ShapeError` naming the argument at fault."""
+    if mode not in MODES:
+        raise ShapeError("mode", f"must be one of {list(MODES)}, got {mode!r}")
+    if n_sources == 0:
+        raise ShapeError("sources", "an activation space needs at least one source layer")
+    if mode == "winner" and n_sources != 1:
+        raise ShapeError(
+            "sources", f"winner reads one layer, got {n_sources}; use multiplicative or complementary for several"
+        )
+    if levels < 2:
+        raise ShapeError("levels", f"must be at least 2, got {levels}")
+    if threshold is not None:
+        if mode != "pattern" or not 0.0 < threshold <= 1.0:
+            raise ShapeError(
+                "threshold",
+                f"makes a binary pattern: mode must be pattern and the threshold lie in (0, 1], got {threshold} "
+                f"with mode {mode}",
+            )
+        if levels != 2:
+            raise ShapeError("levels", f"a thresholded pattern is binary, so levels must be 2, got {levels}")
+    if cuts is None:
+        return levels
+    if mode != "pattern" or threshold is not None:
+        raise ShapeError("cuts", f"shape a pattern: mode must be pattern and threshold unset, got mode {mode}")
+    if not cuts or any(not 0.0 < c <= 1.0 for c in cuts) or any(a >= b for a, b in zip(cuts, cuts[1:], strict=False)):
+        raise ShapeError("cuts", f"must be increasing numbers in (0, 1], got {list(cuts)}")
+    if levels not in (2, len(cuts) + 1):
+        raise ShapeError("levels", f"{len(cuts)} cuts make {len(cuts) + 1} levels, got {levels}")
+    return len(cuts) + 1
+
+
 def equal_cuts(levels: int) -> np.ndarray:
     """The cuts of `levels` equal steps: for each k, the least float g with g * levels >= k in float arithmetic,
     so that the number of cuts <= g is exactly min(levels - 1, int(g * levels))."""
@@ -60,31 +102,10 @@ class Activation:
         `levels` equal steps are the cuts k/levels (k = 1 .. levels-1), `threshold` t the single cut (t,), and
         `cuts` gives them directly, increasing and in (0, 1]: (theta, 1.0) reads far / near / goal.
         """
-        if mode not in MODES:
-            raise ValueError(f"Activation mode must be one of {MODES}, got {mode!r}")
-        if not sources:
-            raise ValueError("Activation needs at least one source layer")
-        if mode == "winner" and len(sources) != 1:
-            raise ValueError(f"winner reads one layer; use multiplicative or complementary for {len(sources)}")
+        cuts = tuple(float(c) for c in cuts) if cuts is not None else None
+        levels = check_shape(mode, len(sources), levels, threshold, cuts)
         if any(src.n_modules == 0 for src in sources):
             raise ValueError(f"source layers {[s.id for s in sources if s.n_modules == 0]} have no modules yet")
-        if threshold is not None:
-            if mode != "pattern" or not 0.0 < threshold <= 1.0:
-                raise ValueError(f"threshold makes a binary pattern and must lie in (0, 1], got {threshold} ({mode})")
-            levels = 2
-        if cuts is not None:
-            cuts = tuple(float(c) for c in cuts)
-            if mode != "pattern" or threshold is not None:
-                raise ValueError(f"cuts shape a pattern and replace threshold ({mode}, threshold {threshold})")
-            if (
-                not cuts
-                or any(not 0.0 < c <= 1.0 for c in cuts)
-                or any(a >= b for a, b in zip(cuts, cuts[1:], strict=False))
-            ):
-                raise ValueError(f"cuts must be increasing values in (0, 1], got {cuts}")
-            if levels not in (2, len(cuts) + 1):
-                raise ValueError(f"{len(cuts)} cuts make {len(cuts) + 1} levels, got levels={levels}")
-            levels = len(cuts) + 1
         self.sources = tuple(sources)
         self.mode = mode
         self.levels = levels

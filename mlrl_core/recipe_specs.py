@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
-from .activation import MODES
+from .activation import ShapeError, check_shape
 from .learners import LearnerOptions, learner_options
 from .variables import Variable
 
@@ -54,6 +54,15 @@ def _names(obj: object, name: str, values: Sequence[str], *, least: int = 1) -> 
             raise RecipeError(f"{name}[{k}]", f"must be a non-empty string, got {v!r}")
     _set(obj, name, out)
     return out
+
+
+def _numbers(name: str, given: object) -> tuple[float, ...]:
+    """A list of numbers as a tuple of floats."""
+    if isinstance(given, str | bytes) or not isinstance(given, Sequence):
+        raise RecipeError(name, f"must be a list of numbers, got {given!r}")
+    if any(isinstance(c, bool) or not isinstance(c, int | float) for c in given):
+        raise RecipeError(name, f"must be a list of numbers, got {list(given)!r}")
+    return tuple(float(c) for c in given)
 
 
 @dataclass(frozen=True)
@@ -170,49 +179,16 @@ class ActivationSpec:
         twice = next((s for k, s in enumerate(sources) if s in sources[:k]), None)
         if twice is not None:
             raise RecipeError("sources", f"layer {twice!r} is listed twice")
-        if self.mode not in MODES:
-            raise RecipeError("mode", f"must be one of {list(MODES)}, got {self.mode!r}")
-        if self.mode == "winner" and len(sources) != 1:
-            raise RecipeError(
-                "sources",
-                f"winner reads one layer, got {len(sources)}; use multiplicative or complementary for several",
-            )
-        if not isinstance(self.levels, int) or self.levels < 2:
+        if not isinstance(self.levels, int) or isinstance(self.levels, bool):
             raise RecipeError("levels", f"must be an integer of at least 2, got {self.levels!r}")
-        if self.threshold is not None:
-            if self.mode != "pattern" or not 0.0 < self.threshold <= 1.0:
-                raise RecipeError(
-                    "threshold",
-                    f"makes a binary pattern: mode must be pattern and the threshold lie "
-                    f"in (0, 1], got {self.threshold} with mode {self.mode}",
-                )
-            if self.levels != 2:
-                raise RecipeError("levels", f"a thresholded pattern is binary, so levels must be 2, got {self.levels}")
         if self.cuts is not None:
-            self._check_cuts()
+            _set(self, "cuts", _numbers("cuts", self.cuts))
+        try:
+            levels = check_shape(self.mode, len(sources), self.levels, self.threshold, self.cuts)
+        except ShapeError as e:
+            raise RecipeError(e.field, e.problem) from None
+        _set(self, "levels", levels)
         _set(self, "name", self.name or f"{self.mode} of {'+'.join(sources)}")
-
-    def _check_cuts(self) -> None:
-        given = self.cuts
-        if isinstance(given, str | bytes) or not isinstance(given, Sequence):
-            raise RecipeError("cuts", f"must be a list of numbers, got {given!r}")
-        if any(isinstance(c, bool) or not isinstance(c, int | float) for c in given):
-            raise RecipeError("cuts", f"must be a list of numbers, got {list(given)!r}")
-        cuts = tuple(float(c) for c in given)
-        if self.mode != "pattern" or self.threshold is not None:
-            raise RecipeError(
-                "cuts", f"shape a pattern: mode must be pattern and threshold unset, got mode {self.mode}"
-            )
-        if (
-            not cuts
-            or any(not 0.0 < c <= 1.0 for c in cuts)
-            or any(a >= b for a, b in zip(cuts, cuts[1:], strict=False))
-        ):
-            raise RecipeError("cuts", f"must be increasing numbers in (0, 1], got {list(cuts)}")
-        if self.levels not in (2, len(cuts) + 1):
-            raise RecipeError("levels", f"{len(cuts)} cuts make {len(cuts) + 1} levels, got {self.levels}")
-        _set(self, "cuts", cuts)
-        _set(self, "levels", len(cuts) + 1)
 
 
 SpaceSpec = BottomSpec | ActivationSpec

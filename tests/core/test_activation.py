@@ -93,9 +93,9 @@ def test_a_pattern_level_is_the_number_of_cuts_at_or_below_g() -> None:
         space = Activation([a], "pattern", levels=levels)
         assert space.level_of(g).tolist() == np.minimum(levels - 1, (g * levels).astype(int)).tolist()
     for bad in [(), (0.5, 0.5), (0.0,), (0.5, 1.1)]:
-        with pytest.raises(ValueError, match="cuts must be increasing"):
+        with pytest.raises(ValueError, match="cuts: must be increasing"):
             Activation([a], "pattern", cuts=bad)
-    with pytest.raises(ValueError, match="cuts shape a pattern"):
+    with pytest.raises(ValueError, match="cuts: shape a pattern"):
         Activation([a], "winner", cuts=(0.5,))
     with pytest.raises(ValueError, match="2 cuts make 3 levels"):
         Activation([a], "pattern", cuts=(0.5, 1.0), levels=4)
@@ -107,6 +107,9 @@ def test_bad_activation_definitions_are_named() -> None:
         Activation([a], "mean")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="winner reads one layer"):
         Activation([a, a], "winner")
+    # The same checks as the recipe's (one `check_shape`): a threshold makes a binary pattern, whatever levels says.
+    with pytest.raises(ValueError, match="levels: a thresholded pattern is binary"):
+        Activation([a], "pattern", threshold=0.5, levels=3)
     empty = Layer("E", 1, Grid([Variable("e", 0, 1)], 2), MOVE, gamma=0.9)
     with pytest.raises(ValueError, match="no modules"):
         Activation([empty], "winner")
