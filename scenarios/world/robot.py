@@ -62,6 +62,11 @@ class RobotSpec:
         return self.ground_clearance + self.body_size[2] / 2
 
     @property
+    def reach(self) -> float:
+        """How far the body box extends from the robot's centre on the ground at most: half its diagonal."""
+        return math.hypot(self.body_size[0], self.body_size[1]) / 2
+
+    @property
     def max_wheel_speed(self) -> float:
         """Wheel angular speed (rad/s) that gives `top_speed` on the ground."""
         return self.top_speed / self.wheel_radius

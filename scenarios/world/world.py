@@ -225,12 +225,11 @@ class SoccerWorld:
         of a robot at `robot`: a ball near the guarded goal pulls the guard point onto it."""
         opponent, ball_spec = self.spec.opponent, self.spec.ball
         assert opponent is not None and ball_spec is not None and self.guard is not None
-        reach = math.hypot(*opponent.robot.body_size[:2]) / 2
-        own = math.hypot(*self.spec.robot.body_size[:2]) / 2
+        reach = opponent.robot.reach
         gx, gy = self.guard.guard_point(ball)
         return (
             math.hypot(gx - ball[0], gy - ball[1]) >= reach + ball_spec.radius + START_GAP
-            and math.hypot(gx - robot[0], gy - robot[1]) >= reach + own + START_GAP
+            and math.hypot(gx - robot[0], gy - robot[1]) >= reach + self.spec.robot.reach + START_GAP
         )
 
     def park_opponent(self) -> None:
