@@ -74,6 +74,9 @@ class Lab:
         self._handle: WorkerHandle | None = None
         self._generation = 0  # messages from an older worker are ignored
         self._scenario: scenarios.Scenario | None = None
+        self._task_titles: dict[str, str] = {}
+        """The loaded scenario's tasks, name -> title: the viewer offers them by title, and only the lab reads the
+        scenario file."""
         self._scenario_name = settings.scenario
         self._seed = settings.seed
         self._snapshot: dict[str, Any] | None = None
@@ -120,6 +123,7 @@ class Lab:
             if restart:
                 self.worker_restarts += 1
             self._scenario = scenarios.load_scenario(scenario)
+            self._task_titles = {name: spec.title for name, spec in self._scenario.tasks.items()}
             self._scenario_name, self._seed = scenario, seed
             self._snapshot, self._structure = None, empty_structure()
             self._fatal = self._error = None
@@ -276,10 +280,7 @@ class Lab:
                 return
             match msg:
                 case SnapshotMessage(snapshot=snapshot):
-                    # The viewer offers the tasks by title; the lab, not the worker, has the scenario file read.
-                    assert self._scenario is not None
-                    tasks = {name: spec.title for name, spec in self._scenario.tasks.items()}
-                    snapshot = self._snapshot = {**snapshot, "tasks": tasks}
+                    snapshot = self._snapshot = {**snapshot, "tasks": self._task_titles}
                 case StructureMessage(structure=structure):
                     self._structure = structure
                 case TaskUpdate():
