@@ -90,15 +90,15 @@ class Faces:
     All samples of one face share its normal, so whether the face is turned to the camera and n.(e - p), the
     numerator of each sample's image area, are computed once per face; a face turned away, or wholly outside the
     view, costs one test instead of one per sample. A flat face with known corners is measured exactly from them
-    (its image is a polygon) unless an occluder may hide part of it; its samples serve then. A curved surface (the
-    ball) is one face per sample.
+    (its image is a polygon); where an occluder may hide part of it, its samples take away what is hidden. A curved
+    surface (the ball) is one face per sample.
     """
 
     samples: np.ndarray
     """(4, N): each sample's x, y, z and its area times f^2 (f in image fractions, so areas come out in image
     fractions)."""
     faces: np.ndarray
-    """(F, 8): each face's normal, n . p on its plane, and a sphere (centre, radius) round its samples."""
+    """(F, 8): each face's normal, n . p on its plane, and a sphere (centre, radius) round its samples and corners."""
     spans: np.ndarray
     """(F, 2) int64: each face's [start, stop) of `samples`."""
     corners: np.ndarray

@@ -110,7 +110,7 @@ def pack(arrays: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     at_f, at_i = 0, header
     for name in FLOATS + INTS:
         a = np.asarray(arrays[name])
-        rows, cols = (a.shape[0], a.shape[1] if a.ndim == 2 else 1) if a.ndim else (0, 0)
+        rows, cols = a.shape[0], (a.shape[1] if a.ndim == 2 else 1)
         if name in FLOATS:
             table += [at_f, rows, cols]
             floats.append(a.astype(np.float64).ravel())
@@ -309,9 +309,9 @@ def _persp_centroid(
     """Centroid of faces [first, last) seen from `eye` with rows of `rot` (right, down, forward), both in the
     samples' frame, into out[0:2]; False when the region is too small. `occluders` bit 1: the ball, bit 2: the
     opponent's box, with `occ` (2, 4) a sphere (centre, radius) round each in camera coordinates. `bound` (x, y, z,
-    radius) holds every sample: when it lies wholly outside the view, no face is looked at (most steps of a random
-    walk, for a goal); so for each face. A flat face that no occluder can reach is measured from its corners, any
-    other face from its samples."""
+    radius) holds every sample and corner: when it lies wholly outside the view, no face is looked at (most steps of
+    a random walk, for a goal); so for each face. A flat face is measured from its corners, less the samples an
+    occluder hides where one may reach it; a curved face is its samples that show."""
     if _outside_view(bound[0], bound[1], bound[2], bound[3], rot, eye, rig):
         return False
     whole = _within_view(bound[0], bound[1], bound[2], bound[3], rot, eye, rig)
