@@ -1,9 +1,10 @@
 """S3 beyond its lucky seed (slow): two learning seeds whose hierarchies a deterministic argmax left trapped.
 
-With every module taking its argmax, learning seeds 3 and 4 reached the goal in 12 and 0 of 20 episodes: a bottom
-state of the image grid stands for many poses, its actions' values differ by the model's noise, and the argmax
-made loops the robot never left. Choosing at random among the near-best actions (`task_near_steps`) gave 17 and
-20. The test asks for 75% over both, well above the 30% of the argmax.
+With every module taking its argmax, learning seeds 3 and 4 reach the goal in 1 and 20 of 20 episodes (12 and 0
+with the sampled sensors of before): a bottom state of the image grid stands for many poses, its actions' values
+differ by the model's noise, and the argmax makes loops the robot never leaves. Choosing at random among the
+near-best actions (`task_near_steps`) gives 12 and 19 (17 and 20 before). The test asks for 75% over both; the
+argmax makes 53%.
 """
 
 from __future__ import annotations
