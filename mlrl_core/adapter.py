@@ -56,10 +56,11 @@ class EnvDriver:
     def learn(self, builder: AutoConstruction, max_steps: int) -> int:
         """Advance `builder`'s learning stage by up to `max_steps` control steps; episodes restart as they end."""
         obs = self.obs if self.obs is not None else self.reset()
+        step, to_action, to_variables, act = self.env.step, self.to_action, self.to_variables, builder.act
         taken = 0
         while taken < max_steps and not builder.done:
-            raw, _, terminated, truncated, _ = self.env.step(self.to_action(builder.act(obs)))
-            obs = self.to_variables(raw)
+            raw, _, terminated, truncated, _ = step(to_action(act(obs)))
+            obs = to_variables(raw)
             taken += 1
             if terminated:
                 builder.conclude(obs)  # the transition into a terminal state is experience too; drops held actions

@@ -98,6 +98,8 @@ class Frame:
 def activated(layer: Layer, action: int) -> list[tuple[str, int]]:
     """The (layer id, module index) pairs that `action` of `layer` activates."""
     acts = layer.actions
+    if isinstance(acts, Primitive):
+        return []
     pairs = zip(acts.groups, acts.split(action), strict=True) if isinstance(acts, Parallel) else [(acts, action)]
     return [(g.modules[c].layer_id, g.modules[c].index) for g, c in pairs if isinstance(g, Modules)]
 
@@ -181,7 +183,7 @@ class Controller:
 
     def _run(self, f: Frame, states: dict[str, int], commands: Commands) -> None:
         s, h = states[f.layer.id], f.hold
-        if h.step(s, reached=bool(f.children) and self._lower_reached(f, states)):
+        if h.step(s, bool(f.children) and self._lower_reached(f, states)):
             if f.record and h.counted(s):
                 f.layer.observe(h.start, h.action, s)
             a = f.chooser.choose(s, self.rng, self._allowed(f, states))
@@ -203,6 +205,8 @@ class Controller:
 
     def _allowed(self, f: Frame, states: dict[str, int]) -> np.ndarray | None:
         """Activating lower modules that all stand in their goals already would do nothing, so it is not offered."""
+        if isinstance(f.layer.actions, Primitive):
+            return None  # motor commands always do something
         groups = groups_of(f.layer.actions)
         reached = [self._group_reached(g, states) for g in groups]
         if all(r is None for r in reached):

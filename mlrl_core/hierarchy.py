@@ -7,6 +7,7 @@ observation, each higher layer's state is an Activation of the modules below. Be
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -31,6 +32,9 @@ class Hierarchy:
         self.layers: list[Layer] = []
         """Every layer, in an order where each comes after the layers it reads (bottom first)."""
         self._by_id: dict[str, Layer] = {}
+        self._readers: list[tuple[str, Callable[[Any], int], bool]] = []
+        """Per layer, bottom first: its id, its space's `index` and whether it reads the states below (it runs on
+        every control step)."""
         self.version = 0
         """Bumped whenever the structure changes, so viewers know to redraw the layer graph."""
         for layer in bottom if isinstance(bottom, list) else [bottom]:
@@ -48,6 +52,7 @@ class Hierarchy:
             raise ValueError(f"layer {layer.id} reads observations, so it belongs to level 1")
         self.layers.append(layer)
         self._by_id[layer.id] = layer
+        self._readers.append((layer.id, layer.space.index, isinstance(layer.space, Activation)))
         self.touch()
         return layer
 
@@ -93,9 +98,8 @@ class Hierarchy:
     def states(self, obs: Observation) -> dict[str, int]:
         """The state of every layer, by layer id."""
         out: dict[str, int] = {}
-        for layer in self.layers:
-            space = layer.space
-            out[layer.id] = space.index(out) if isinstance(space, Activation) else space.index(obs)
+        for layer_id, index, upper in self._readers:
+            out[layer_id] = index(out) if upper else index(obs)
         return out
 
     def activations(self, states: dict[str, int]) -> dict[str, float]:

@@ -75,15 +75,17 @@ class MacroHold:
     """The held action; -1: none (nothing was chosen yet, or the hold was dropped)."""
     held: int = 0
 
-    def step(self, state: int, *, reached: bool = False) -> bool:
+    def step(self, state: int, reached: bool = False) -> bool:
         """Count the step just applied; whether the hold ends now, in `state` (always, where nothing is held).
 
         `reached`: the lower modules the action activates all stand in their goals."""
         self.held += 1
-        return self.action < 0 or reached or self.held >= self.timeout or self._moved_on(state)
+        if self.action < 0 or reached or self.held >= self.timeout:
+            return True
+        return state != self.start and self._moved_on(state)  # most steps: the state has not changed
 
     def _moved_on(self, state: int) -> bool:
-        if state == self.start or self.held < self.min_hold:
+        if self.held < self.min_hold:
             return False
         if self.progress is None or state == LOST or self.start == LOST:
             return True

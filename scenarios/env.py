@@ -21,7 +21,7 @@ from mlrl_core import Variable
 from scenarios.scenario import Scenario, load_scenario
 from scenarios.tasks import Explore, Pose2D, ScenarioTask, Start, Task, WorldState
 from scenarios.world.render import render_omni, render_perspective
-from scenarios.world.sensors import NO_PLACEMENT, Placement, Reading
+from scenarios.world.sensors import Reading
 from scenarios.world.variants import WORLD_VARIANTS
 from scenarios.world.world import SoccerWorld, WorldSave
 
@@ -127,7 +127,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         if self.sensors.noise_std > 0.0 or self.sensors.dropout > 0.0:
             self.sensors.seed(np.random.default_rng(self.np_random.integers(2**63)))
         state = self._state(start.robot)
-        return self.sensors.observe(*start.robot, self._placement(state)), self._info(state, False, False)
+        return self._observe(state), self._info(state, False, False)
 
     def _start(self) -> Start:
         """The task's start, drawn again while the opponent's guard point would fall on the ball or the robot."""
@@ -142,7 +142,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (1/30 s); see the class for the action's layout."""
         state, reward, terminated, truncated, info = self.step_world(action)
-        return self.sensors.observe(*state.robot, self._placement(state)), reward, terminated, truncated, info
+        return self._observe(state), reward, terminated, truncated, info
 
     def step_world(self, action: int) -> tuple[WorldState, float, bool, bool, dict[str, Any]]:
         """`step` without the sensors: the physics, the true world state, the task's tests and the info, as
@@ -185,13 +185,12 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         w = self.world
         return WorldState(pose, w.ball_xy() if self._has_ball else None, w.contact)
 
-    def _placement(self, state: WorldState) -> Placement:
-        if not self._has_ball:
-            return NO_PLACEMENT
+    def _observe(self, state: WorldState, *, opponent: bool = True) -> np.ndarray:
+        """The sensors' reading of `state`, with the opponent and the paddle where the world has them now."""
         w = self.world
-        opponent = w.opponent_pose() if self._has_opponent and w.opponent_active else None
-        paddle = w.robot.paddle_angle() if self._has_kicker else None
-        return Placement(state.ball, opponent, paddle)
+        seen = w.opponent_pose() if opponent and self._has_opponent and w.opponent_active else None
+        paddle = w.robot.paddle_angle() if self._has_kicker else 0.0
+        return self.sensors.observe(*state.robot, state.ball, seen, paddle)
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
         """The perspective camera image when render_mode is "rgb_array"; None otherwise."""
@@ -215,8 +214,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def observation_at(self, x: float, y: float, heading_rad: float) -> np.ndarray:
         """The observation the robot would read at this pose, with the ball and opponent where they are now. The
         sensors are analytic, so the world is not touched at all: every body stays where it is."""
-        state = self._state((float(x), float(y), float(heading_rad)))
-        return self.sensors.observe(float(x), float(y), float(heading_rad), self._placement(state))
+        return self._observe(self._state((float(x), float(y), float(heading_rad))))
 
     def target_observation(self, task: str) -> np.ndarray:
         """The observation at the target pose of `task` (the paper's target situation), the ball at its target."""
@@ -226,9 +224,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         ball = self.tasks[task].spec.target.ball
         if ball is None or not self._has_ball:
             return self.observation_at(*pose)
-        state = WorldState(pose, ball)
-        placement = self._placement(state)._replace(opponent=None)
-        return self.sensors.observe(*pose, placement)
+        return self._observe(WorldState(pose, ball), opponent=False)
 
     def set_robot_pose(self, x: float, y: float, heading_rad: float) -> None:
         """Teleport the robot to rest at (x, y) facing `heading_rad` (an intervention); the episode clock runs on."""

@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
@@ -52,17 +51,10 @@ class SensorSpec:
     """Add each object's omni distance and bearing (the S6 learner's variables)."""
 
 
-class Placement(NamedTuple):
-    """Where the world's moving things are, beyond the robot: what the sensors need of the world state (a tuple:
-    one is made every control step)."""
+Point = tuple[float, float]
 
-    ball: tuple[float, float] | None = None
-    opponent: Pose2D | None = None
-    """None also while the opponent is parked off the field: it is not in play, so not reported."""
-    paddle: float | None = None
-
-
-NO_PLACEMENT = Placement()
+_NO_POINT, _NO_POSE = (math.nan, math.nan), (math.nan, math.nan, math.nan)
+"""The kernel's input for a ball or an opponent not in play: NaN, seen nowhere and hiding nothing."""
 
 
 class Reading(Mapping[str, float]):
@@ -175,6 +167,7 @@ class SensorRig:
         self._rng: np.random.Generator | None = None
         layout = SensorLayout(names, spec, robot.kicker)
         self.obs_variables, self.variables, self._where = layout.obs_variables, layout.variables, layout.where
+        self._size = len(self.obs_variables)
 
     # -- reading --------------------------------------------------------------------------------------------
     def seed(self, rng: np.random.Generator | None) -> None:
@@ -186,22 +179,36 @@ class SensorRig:
         """The generator `seed` set, if any."""
         return self._rng
 
-    def observe(self, x: float, y: float, heading: float, placement: Placement = NO_PLACEMENT) -> np.ndarray:
-        """The observation (float32, laid out as `obs_variables`) of a robot at (x, y, heading)."""
-        nan = math.nan
-        bx, by = placement.ball if placement.ball is not None else (nan, nan)
-        ox, oy, oh = placement.opponent if placement.opponent is not None else (nan, nan, nan)
-        noise = self._clean
-        if self._rng is not None and (self.noise_std > 0.0 or self.dropout > 0.0):
-            noise = noise.copy()
-            if self.noise_std > 0.0:
-                noise[:, :, :2] = self._rng.normal(0.0, self.noise_std, (len(noise), 2, 2))
-            if self.dropout > 0.0:
-                noise[:, :, 2] = self._rng.random((len(noise), 2)) >= self.dropout
-        obs = np.empty(len(self.obs_variables), dtype=np.float32)
-        paddle = placement.paddle if placement.paddle is not None else 0.0
+    def observe(
+        self,
+        x: float,
+        y: float,
+        heading: float,
+        ball: Point | None = None,
+        opponent: Pose2D | None = None,
+        paddle: float = 0.0,
+    ) -> np.ndarray:
+        """The observation (float32, laid out as `obs_variables`) of a robot at (x, y, heading), with the ball at
+        `ball`, the opponent at `opponent` (None: not in play, so not reported) and the paddle at `paddle` (rad)."""
+        bx, by = _NO_POINT if ball is None else ball
+        ox, oy, oh = _NO_POSE if opponent is None else opponent
+        noise = self._clean if self._rng is None else self._noise()
+        obs = np.empty(self._size, np.float32)
         sensing.observe(*self._packed, x, y, heading, bx, by, ox, oy, oh, paddle, noise, obs)
         return obs
+
+    def _noise(self) -> np.ndarray:
+        """The kernel's `noise` input for this step, drawn from the seeded generator (the clean constant while the
+        noise and the dropout are both 0)."""
+        assert self._rng is not None
+        if self.noise_std <= 0.0 and self.dropout <= 0.0:
+            return self._clean
+        noise = self._clean.copy()
+        if self.noise_std > 0.0:
+            noise[:, :, :2] = self._rng.normal(0.0, self.noise_std, (len(noise), 2, 2))
+        if self.dropout > 0.0:
+            noise[:, :, 2] = self._rng.random((len(noise), 2)) >= self.dropout
+        return noise
 
     def named(self, obs: np.ndarray) -> Reading:
         """The sensor variables of `obs` by name, NaN where the object is not seen."""

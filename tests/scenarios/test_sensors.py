@@ -10,7 +10,6 @@ import pytest
 import scenarios
 from scenarios.env import SoccerEnv
 from scenarios.world.cameras import PerspectiveCamera
-from scenarios.world.sensors import Placement
 from scenarios.world.surfaces import Surfaces, box_surfaces
 
 
@@ -72,7 +71,7 @@ def test_omni_radius_grows_and_saturates() -> None:
     sits r(d) = 0.5 d / (d + 1 m) above the image centre."""
     env = scenarios.make_env("shooting", seed=0)
     ball = [v.name for v in env.obs_variables].index("ball_omni_y")
-    r = [0.5 - float(env.sensors.observe(0.0, 0.0, 0.0, Placement((d, 0.0)))[ball]) for d in (0.5, 1.0, 2.0, 2.8)]
+    r = [0.5 - float(env.sensors.observe(0.0, 0.0, 0.0, (d, 0.0))[ball]) for d in (0.5, 1.0, 2.0, 2.8)]
     env.close()
     assert r == sorted(r) and r[-1] < 0.5
     assert r[1] == pytest.approx(0.25, abs=1e-6)  # half the rim radius at the half-radius distance
@@ -123,12 +122,12 @@ def test_compiled_sensing_matches_the_model_written_out(variant: str) -> None:
     errors, refined, shifts = [], 0, []
     for _ in range(1500):
         x, y, h = rng.uniform(-3.0, 3.3), rng.uniform(-2.0, 2.0), rng.uniform(-4.0, 4.0)
-        placement, occluder = Placement(), None
+        ball_at, occluder = None, None
         if ball is not None:  # half the time on the line to the goal, where it can hide part of it
             t = rng.uniform(0.2, 0.9)
             bx, by = (x + t * (2.8 - x), y - t * y) if rng.random() < 0.5 else (rng.uniform(-2.8, 2.8), 0.0)
-            placement, occluder = Placement((float(bx), float(by))), (float(bx), float(by), ball.radius)
-        obs = env.sensors.observe(x, y, h, placement)
+            ball_at, occluder = (float(bx), float(by)), (float(bx), float(by), ball.radius)
+        obs = env.sensors.observe(x, y, h, ball_at)
         want = _oracle_persp(cam, dense, x, y, h, occluder)
         error = _disagreement(obs, want)
         if error > 0.01:
