@@ -6,8 +6,9 @@
 - `physics_only_steps_per_s`: the same world, rewound, replaying those same actions with no sensing and no learner
   (`SoccerEnv.step_world`: physics, the true state, the task's tests, Gymnasium's info). One world and one
   trajectory for both, so the two differ by exactly the sensors and the learner; they run in alternating
-  stretches (`pipeline`).
-- `pipeline_ratio`: the first over the second.
+  stretches (`pipeline`), after one stretch of warm-up.
+- `pipeline_ratio`: the first over the second; each stretch's own ratio against its replay varies with how busy
+  the shared machine is (`pipeline_stretch_ratios_min_median_max`).
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
 - `hierarchy_us_per_step`, `module_replans_per_s`: the learning system's own costs (see `bench_core`).
@@ -19,9 +20,10 @@ from __future__ import annotations
 
 import gc
 import multiprocessing as mp
+import statistics
 import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -67,8 +69,38 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
     return rate, builder
 
 
-def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float, list[int]]:
-    """(learning, physics-only) control steps per second of the S5 world, and the actions taken.
+@dataclass(frozen=True)
+class Pipeline:
+    """The learning world against its physics-only replay, stretch by stretch (`pipeline`)."""
+
+    learning_s: list[float]
+    """Seconds each stretch of learning took."""
+    physics_s: list[float]
+    """Seconds the replay of the same stretch took."""
+    stretch: int
+    """Control steps per stretch."""
+    actions: list[int]
+    """Every action the learner took, the warm-up stretch's first."""
+
+    @property
+    def learning_steps_per_s(self) -> float:
+        """Over all measured stretches."""
+        return self.stretch * len(self.learning_s) / sum(self.learning_s)
+
+    @property
+    def physics_steps_per_s(self) -> float:
+        """Over all measured stretches."""
+        return self.stretch * len(self.physics_s) / sum(self.physics_s)
+
+    def paired_ratios(self) -> list[float]:
+        """Each stretch's ratio against its own replay, sorted: their spread shows how much the shared machine
+        moved during the run (a burst of other work slows one side of a pair)."""
+        return sorted(p / le for le, p in zip(self.learning_s, self.physics_s, strict=True))
+
+
+def pipeline(steps: int, seed: int = 0, stretches: int = 20) -> Pipeline:
+    """The S5 world learning for `steps` control steps, in `stretches` stretches each replayed without sensors
+    and learner, after one stretch of warm-up.
 
     Learning: sensing and S3's learner choose the actions, as the lab's experiment does. Physics only: the same
     world, rewound to where the stretch began (`SoccerEnv.save`/`restore`), replays those actions through
@@ -76,6 +108,9 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
     both, so the figures differ by the sensors and the learner only, not by where pybullet laid out two worlds
     in memory (a few percent apart, measured); the stretches alternate, so a shared machine's drift falls on both.
     """
+    if stretches < 1 or steps < stretches:
+        raise ValueError(f"need at least one step per stretch, got {steps} steps in {stretches} stretches")
+    n = steps // stretches
     actions: list[int] = []
     record = actions.append
 
@@ -89,13 +124,13 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
     # random, a few percent of its time: collect it now, and keep it out of later collections.
     gc.collect()
     gc.freeze()
-    learning = physics = 0.0
-    for k in range(chunks):
-        n = steps * (k + 1) // chunks - steps * k // chunks
+    learning: list[float] = []
+    physics: list[float] = []
+    for _ in range(stretches + 1):
         start = env.save()
         t = time.perf_counter()
         driver.learn(builder, n)
-        learning += time.perf_counter() - t
+        learning.append(time.perf_counter() - t)
         end = env.save()
         env.restore(start)
         t = time.perf_counter()
@@ -103,13 +138,14 @@ def pipeline(steps: int, seed: int = 0, chunks: int = 10) -> tuple[float, float,
             _, _, terminated, truncated, _ = env.step_world(a)
             if terminated or truncated:  # where the learning world's driver restarts too
                 env.reset()
-        physics += time.perf_counter() - t
+        physics.append(time.perf_counter() - t)
         env.restore(end)
         env.discard(start)
         env.discard(end)
     gc.unfreeze()
     env.close()
-    return steps / learning, steps / physics, actions
+    # The first stretch warms both sides up (first touches of memory, the host's clock): it is not counted.
+    return Pipeline(learning[1:], physics[1:], n, actions)
 
 
 def sensing_cost_us(samples: int = 5000, seed: int = 0) -> float:
@@ -177,12 +213,14 @@ def s3_stage_two_cores(steps: int = S3_STAGE_STEPS, seed: int = 0) -> dict[str, 
 
 def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any]:
     """Every figure, physics and learning measured back to back in this process."""
-    learn, physics, _ = pipeline(steps)
+    p = pipeline(steps)
+    learn, physics = p.learning_steps_per_s, p.physics_steps_per_s
     images, share = render_rate()
     out: dict[str, Any] = {
         "physics_only_steps_per_s": round(physics, 1),
         "learning_steps_per_s": round(learn, 1),
         "pipeline_ratio": round(learn / physics, 3),
+        "pipeline_stretch_ratios_min_median_max": [round(x, 3) for x in _min_median_max(p.paired_ratios())],
         "sensing_us_per_step": round(sensing_cost_us(), 1),
         "render_images_per_s": round(images, 1),
         "render_core_share_10hz": round(share, 3),
@@ -200,12 +238,19 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
     return out
 
 
+def _min_median_max(xs: list[float]) -> tuple[float, float, float]:
+    return min(xs), statistics.median(xs), max(xs)
+
+
 def summary(r: dict[str, Any]) -> str:
     """The figures for a person."""
     lines = [
         f"S5 world, physics only:         {r['physics_only_steps_per_s']:>9.0f} steps/s",
         f"S5 world, sensing + S3 learner: {r['learning_steps_per_s']:>9.0f} steps/s  "
-        f"(ratio {r['pipeline_ratio']:.2f}; sensing {r['sensing_us_per_step']:.0f} us/step)",
+        f"(ratio {r['pipeline_ratio']:.3f}; sensing {r['sensing_us_per_step']:.0f} us/step)",
+        "  stretch against its replay:    {:.3f} min, {:.3f} median, {:.3f} max".format(
+            *r["pipeline_stretch_ratios_min_median_max"]
+        ),
         f"viewer images:                  {r['render_images_per_s']:>9.1f} images/s  "
         f"(both at 10 Hz: {100 * r['render_core_share_10hz']:.0f}% of a core)",
         f"S3 stage, {S3_STAGE_STEPS} steps, 2 cores:  {r['s3_stage_216k_wall_s']:>6.1f} s wall "

@@ -7,8 +7,12 @@ from server import bench
 
 
 def test_physics_only_replays_the_learners_actions_on_the_same_trajectory() -> None:
-    learning, physics, actions = bench.pipeline(600, chunks=3)
-    assert learning > 0 and physics > 0 and len(actions) == 600
+    run = bench.pipeline(600, stretches=3)
+    actions = run.actions
+    assert len(run.learning_s) == len(run.physics_s) == 3 and run.stretch == 200
+    assert len(actions) == 800  # a stretch of warm-up, then the three measured
+    assert run.learning_steps_per_s > 0 and run.physics_steps_per_s > 0
+    assert len(run.paired_ratios()) == 3 and all(r > 0 for r in run.paired_ratios())
     min_hold = scenarios.load_scenario(bench.S5).hierarchy.min_hold
     changes = sum(1 for a, b in zip(actions, actions[1:], strict=False) if a != b)
     assert changes < len(actions) / min_hold  # S3's exploration holds each command a while
