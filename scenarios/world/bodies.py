@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import pybullet as pb
 
-from scenarios.world.parts import Part
+from scenarios.world.parts import IDENTITY, Part
 
 
 def shape_kwargs(part: Part) -> dict[str, object]:
@@ -31,20 +33,57 @@ def collision_shape(part: Part, cid: int, local: bool = False) -> int:
     return pb.createCollisionShape(**shape_kwargs(part), **frame, physicsClientId=cid)
 
 
+VISUAL_TILE = 0.4
+"""Metres: the longest piece a long thin box (a line, a wall) is drawn in. TinyRenderer scans the whole bounding
+box of each triangle on the screen, and a long box seen at a slant has thin triangles whose bounding boxes fill
+the screen: drawn in tiles, the same perspective image costs 13 ms instead of 20-22 (measured in the coach world)."""
+
+MAX_SHAPES = 16
+"""Shapes in one visual shape array: pybullet's command holds 16 (MAX_COMPOUND_COLLISION_SHAPES), and more crash it."""
+
+
 def create_static_bodies(parts: list[Part], cid: int) -> dict[str, int]:
-    """One fixed body per part (mass 0), so each keeps its own colour; returns body ids by part name."""
+    """One fixed body per part (mass 0), so each keeps its own colour; returns body ids by part name. A long thin
+    box is drawn in tiles (`VISUAL_TILE`), on further visual-only bodies where one holds too few."""
     ids: dict[str, int] = {}
     for part in parts:
         col = collision_shape(part, cid) if part.collide else -1
-        ids[part.name] = pb.createMultiBody(
-            baseMass=0.0,
-            baseCollisionShapeIndex=col,
-            baseVisualShapeIndex=visual_shape(part, cid),
-            basePosition=part.position,
-            baseOrientation=part.quaternion,
+        for k, visual in enumerate(_tiled_visuals(part, cid)):
+            body = pb.createMultiBody(
+                baseMass=0.0,
+                baseCollisionShapeIndex=col if k == 0 else -1,
+                baseVisualShapeIndex=visual,
+                basePosition=part.position,
+                baseOrientation=part.quaternion,
+                physicsClientId=cid,
+            )
+            ids.setdefault(part.name, body)
+    return ids
+
+
+def _tiled_visuals(part: Part, cid: int) -> list[int]:
+    """The visual shapes that draw `part`: itself, or tiles of at most `VISUAL_TILE` along its long side."""
+    sx, sy, _ = part.size
+    if part.shape != "box" or min(sx, sy) >= VISUAL_TILE or max(sx, sy) <= VISUAL_TILE:
+        return [visual_shape(part, cid)]
+    along = 0 if sx >= sy else 1
+    n = math.ceil(part.size[along] / VISUAL_TILE)
+    step = part.size[along] / n
+    half = tuple(step / 2 if axis == along else part.size[axis] / 2 for axis in range(3))
+    centres = [
+        tuple(-part.size[along] / 2 + (i + 0.5) * step if axis == along else 0.0 for axis in range(3)) for i in range(n)
+    ]
+    return [
+        pb.createVisualShapeArray(
+            shapeTypes=[pb.GEOM_BOX] * len(group),
+            halfExtents=[half] * len(group),
+            rgbaColors=[(*part.color, 1.0)] * len(group),
+            visualFramePositions=group,
+            visualFrameOrientations=[IDENTITY] * len(group),
             physicsClientId=cid,
         )
-    return ids
+        for group in (centres[i : i + MAX_SHAPES] for i in range(0, n, MAX_SHAPES))
+    ]
 
 
 def visual_shape_array(parts: list[Part], cid: int) -> int:

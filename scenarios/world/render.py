@@ -3,8 +3,9 @@
 The perspective image is rendered from the perspective camera's frame. The omni image is a top-down orthographic
 render of the field, warped pixel by pixel through the mirror model, so it and the omni sensor share one map.
 
-Rendering costs about 20 ms at 320 x 240 (FACTS), so it is never called inside `step()`; the logical sensors are
-analytic (`cameras.py`). Both use one camera frame, so the image and the sensor agree on where things are.
+Rendering the perspective image costs about 13 ms at 320 x 240 (with the field's long marks drawn in tiles,
+`bodies.VISUAL_TILE`; 20 ms without), the omni image about 7, so neither is called inside `step()`; the logical
+sensors are analytic (`cameras.py`). Both use one camera frame, so the image and the sensor agree on where things are.
 """
 
 from __future__ import annotations
