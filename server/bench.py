@@ -6,9 +6,9 @@
 - `physics_only_steps_per_s`: the same world, rewound, replaying those same actions with no sensing and no learner
   (`SoccerEnv.step_world`: physics, the true state, the task's tests, Gymnasium's info). One world and one
   trajectory for both, so the two differ by exactly the sensors and the learner; they run in alternating
-  stretches (`pipeline`), after one stretch of warm-up.
-- `pipeline_ratio`: the first over the second; each stretch's own ratio against its replay varies with how busy
-  the shared machine is (`pipeline_stretch_ratios_min_median_max`).
+  stretches (`pipeline`), after one stretch of warm-up; both leave out the stretch pairs whose ratio is among the
+  lowest or the highest tenth (`TRIM`), where a burst of other work on the shared machine fell.
+- `pipeline_ratio`: the first over the second; `pipeline_ratio_all_stretches` the same with no pair left out.
 - `render_images_per_s`: viewer images (perspective and omni, alternately); `render_core_share_10hz` is the share
   of one core that both at 10 Hz cost.
 - `hierarchy_us_per_step`, `module_replans_per_s`: the learning system's own costs (see `bench_core`).
@@ -69,6 +69,13 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
     return rate, builder
 
 
+TRIM = 0.1
+"""The share of stretch pairs that the pipeline's rates leave out at each end of the pairs' ratios. A burst of other
+work on the shared machine (measured: a stretch pair's ratio from 0.69 to 1.05 within one run, where the middle
+ones lie within 0.02) slows one side of a pair at random; dropping as many pairs at the top as at the bottom takes
+such bursts out without leaning either way."""
+
+
 @dataclass(frozen=True)
 class Pipeline:
     """The learning world against its physics-only replay, stretch by stretch (`pipeline`)."""
@@ -84,18 +91,32 @@ class Pipeline:
 
     @property
     def learning_steps_per_s(self) -> float:
-        """Over all measured stretches."""
-        return self.stretch * len(self.learning_s) / sum(self.learning_s)
+        """Over the stretches `kept`."""
+        kept = self.kept()
+        return self.stretch * len(kept) / sum(self.learning_s[k] for k in kept)
 
     @property
     def physics_steps_per_s(self) -> float:
-        """Over all measured stretches."""
-        return self.stretch * len(self.physics_s) / sum(self.physics_s)
+        """Over the stretches `kept`."""
+        kept = self.kept()
+        return self.stretch * len(kept) / sum(self.physics_s[k] for k in kept)
+
+    @property
+    def ratio_all_stretches(self) -> float:
+        """Learning over physics with no stretch left out."""
+        return sum(self.physics_s) / sum(self.learning_s)
 
     def paired_ratios(self) -> list[float]:
-        """Each stretch's ratio against its own replay, sorted: their spread shows how much the shared machine
-        moved during the run (a burst of other work slows one side of a pair)."""
-        return sorted(p / le for le, p in zip(self.learning_s, self.physics_s, strict=True))
+        """Each stretch's ratio against its own replay, in stretch order."""
+        return [p / le for le, p in zip(self.learning_s, self.physics_s, strict=True)]
+
+    def kept(self) -> list[int]:
+        """The stretches the rates count: all but the `TRIM` share with the lowest and as many with the highest
+        ratios against their replays."""
+        ratios = self.paired_ratios()
+        order = sorted(range(len(ratios)), key=ratios.__getitem__)
+        cut = int(TRIM * len(order))
+        return sorted(order[cut : len(order) - cut])
 
 
 def pipeline(steps: int, seed: int = 0, stretches: int = 20) -> Pipeline:
@@ -220,6 +241,7 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
         "physics_only_steps_per_s": round(physics, 1),
         "learning_steps_per_s": round(learn, 1),
         "pipeline_ratio": round(learn / physics, 3),
+        "pipeline_ratio_all_stretches": round(p.ratio_all_stretches, 3),
         "pipeline_stretch_ratios_min_median_max": [round(x, 3) for x in _min_median_max(p.paired_ratios())],
         "sensing_us_per_step": round(sensing_cost_us(), 1),
         "render_images_per_s": round(images, 1),
@@ -248,8 +270,8 @@ def summary(r: dict[str, Any]) -> str:
         f"S5 world, physics only:         {r['physics_only_steps_per_s']:>9.0f} steps/s",
         f"S5 world, sensing + S3 learner: {r['learning_steps_per_s']:>9.0f} steps/s  "
         f"(ratio {r['pipeline_ratio']:.3f}; sensing {r['sensing_us_per_step']:.0f} us/step)",
-        "  stretch against its replay:    {:.3f} min, {:.3f} median, {:.3f} max".format(
-            *r["pipeline_stretch_ratios_min_median_max"]
+        "  stretch against its replay:    {:.3f} min, {:.3f} median, {:.3f} max; all stretches {:.3f}".format(
+            *r["pipeline_stretch_ratios_min_median_max"], r["pipeline_ratio_all_stretches"]
         ),
         f"viewer images:                  {r['render_images_per_s']:>9.1f} images/s  "
         f"(both at 10 Hz: {100 * r['render_core_share_10hz']:.0f}% of a core)",

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 import scenarios
 from server import bench
 
@@ -27,3 +29,13 @@ def test_physics_only_replays_the_learners_actions_on_the_same_trajectory() -> N
         poses.append(env.world.robot_pose())
         env.close()
     assert poses[0] == poses[1]
+
+
+def test_the_rates_leave_out_as_many_stretch_pairs_at_the_top_as_at_the_bottom() -> None:
+    learning, physics = [1.1] * 10, [1.0] * 10
+    learning[3] = 2.0  # a burst of other work slowed this stretch's learning
+    physics[7] = 1.5  # and that stretch's replay
+    run = bench.Pipeline(learning, physics, stretch=100, actions=[])
+    assert run.kept() == [0, 1, 2, 4, 5, 6, 8, 9]
+    assert run.learning_steps_per_s / run.physics_steps_per_s == pytest.approx(1.0 / 1.1)
+    assert run.ratio_all_stretches == pytest.approx(10.5 / 11.9)
