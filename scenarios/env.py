@@ -188,9 +188,9 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def _observe(self, state: WorldState, *, opponent: bool = True) -> np.ndarray:
         """The sensors' reading of `state`, with the opponent and the paddle where the world has them now."""
         w = self.world
-        seen = w.opponent_pose() if opponent and self._has_opponent and w.opponent_active else None
+        in_play = w.opponent_pose() if opponent and self._has_opponent and w.opponent_active else None
         paddle = w.robot.paddle_angle() if self._has_kicker else 0.0
-        return self.sensors.observe(*state.robot, state.ball, seen, paddle)
+        return self.sensors.observe(*state.robot, state.ball, in_play, paddle)
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
         """The perspective camera image when render_mode is "rgb_array"; None otherwise."""
