@@ -24,29 +24,12 @@ _LIGHT = (0.4, 0.2, 1.0)
 
 def render_perspective(cid: int, camera: PerspectiveCamera, x: float, y: float, heading: float) -> np.ndarray:
     """An RGB image (height, width, 3) uint8 seen by `camera` on a robot at (x, y, heading)."""
-    rgb, _ = _render(cid, camera, x, y, heading, with_mask=False)
-    return rgb
-
-
-def render_perspective_mask(
-    cid: int, camera: PerspectiveCamera, x: float, y: float, heading: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """The RGB image and pybullet's segmentation mask (body id per pixel, -1 for background)."""
-    rgb, mask = _render(cid, camera, x, y, heading, with_mask=True)
-    assert mask is not None
-    return rgb, mask
-
-
-def _render(
-    cid: int, camera: PerspectiveCamera, x: float, y: float, heading: float, with_mask: bool
-) -> tuple[np.ndarray, np.ndarray | None]:
     s = camera.spec
     eye, rot = camera.frame(x, y, heading)
     forward, up = rot[2], -rot[1]
     view = pb.computeViewMatrix(eye.tolist(), (eye + forward).tolist(), up.tolist(), physicsClientId=cid)
     proj = pb.computeProjectionMatrixFOV(camera.vfov_deg, s.width / s.height, s.near, s.far, physicsClientId=cid)
-    flags = 0 if with_mask else pb.ER_NO_SEGMENTATION_MASK
-    _, _, rgba, seg, _ = pb.getCameraImage(
+    _, _, rgba, _, _ = pb.getCameraImage(
         s.width,
         s.height,
         view,
@@ -54,12 +37,10 @@ def _render(
         lightDirection=_LIGHT,
         shadow=0,
         renderer=pb.ER_TINY_RENDERER,
-        flags=flags,
+        flags=pb.ER_NO_SEGMENTATION_MASK,
         physicsClientId=cid,
     )
-    rgb = np.asarray(rgba, dtype=np.uint8).reshape(s.height, s.width, 4)[:, :, :3].copy()
-    mask = np.asarray(seg, dtype=np.int32).reshape(s.height, s.width) if with_mask else None
-    return rgb, mask
+    return np.asarray(rgba, dtype=np.uint8).reshape(s.height, s.width, 4)[:, :, :3].copy()
 
 
 OMNI_SIZE = 240
