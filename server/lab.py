@@ -217,14 +217,6 @@ class Lab:
         handle.send(LearningCommand(command, steps if command == "step" else None))  # type: ignore[arg-type]
         return self.status()
 
-    def start_learning(self) -> LabStatus:
-        """Start (or resume) the learning stage."""
-        return self.learning("resume" if self.phase == "paused" else "start")
-
-    def pause_learning(self) -> LabStatus:
-        """Pause the learning stage between two chunks."""
-        return self.learning("pause")
-
     def run_task(self, task: str, episodes: int = 1, seed: int = 0, realtime: bool = False) -> TaskRun:
         """Queue `episodes` episodes of `task` on the learned hierarchy; returns the queued run."""
         allowed = self.task_names()
