@@ -69,11 +69,14 @@ def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstructi
     return rate, builder
 
 
+STRETCHES = 20
+"""Stretch pairs the pipeline measures (after one of warm-up)."""
+
 TRIM = 0.1
-"""The share of stretch pairs that the pipeline's rates leave out at each end of the pairs' ratios. A burst of other
-work on the shared machine (measured: a stretch pair's ratio from 0.69 to 1.05 within one run, where the middle
-ones lie within 0.02) slows one side of a pair at random; dropping as many pairs at the top as at the bottom takes
-such bursts out without leaning either way."""
+"""The share of stretch pairs that the pipeline's rates, and so `pipeline_ratio` and its target, leave out at each
+end of the pairs' ratios. A burst of other work on the shared machine slows one side of a pair at random (measured:
+pair ratios as low as 0.68 and as high as 1.04 in runs where two thirds lay within 0.02 of the median); dropping as
+many pairs at the top as at the bottom takes such bursts out without leaning either way."""
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ class Pipeline:
         return sorted(order[cut : len(order) - cut])
 
 
-def pipeline(steps: int, seed: int = 0, stretches: int = 20) -> Pipeline:
+def pipeline(steps: int, seed: int = 0, stretches: int = STRETCHES) -> Pipeline:
     """The S5 world learning for `steps` control steps, in `stretches` stretches each replayed without sensors
     and learner, after one stretch of warm-up.
 
@@ -246,7 +249,8 @@ def run(steps: int = 20_000, stage_steps: int = S3_STAGE_STEPS) -> dict[str, Any
         "sensing_us_per_step": round(sensing_cost_us(), 1),
         "render_images_per_s": round(images, 1),
         "render_core_share_10hz": round(share, 3),
-        "steps_measured": steps,
+        "steps_measured": p.stretch * len(p.learning_s),
+        "pipeline_stretches_kept": len(p.kept()),
     }
     out.update({k: (round(v, 2) if isinstance(v, float) else v) for k, v in s3_stage_two_cores(stage_steps).items()})
     out.update({k: (round(v, 1) if isinstance(v, float) else v) for k, v in bench_core.run().items()})

@@ -40,7 +40,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = commands.add_parser("bench", help="measure world, sensing, learning and rendering throughput")
     bench.add_argument("--json", action="store_true", help="print the figures as one JSON object on the last line")
-    bench.add_argument("--steps", type=int, default=20_000, help="control steps per throughput measurement")
+    bench.add_argument(
+        "--steps",
+        type=int,
+        default=20_000,
+        help="control steps of the learning pipeline measured, in 20 stretches after one more of warm-up",
+    )
     return parser
 
 
@@ -112,6 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         from server import bench
 
+        if args.steps < bench.STRETCHES:
+            parser.error(f"--steps: need at least {bench.STRETCHES} (one per stretch), got {args.steps}")
         figures = bench.run(args.steps)
         print(bench.summary(figures), flush=True)
         if args.json:

@@ -36,7 +36,8 @@ def collision_shape(part: Part, cid: int, local: bool = False) -> int:
 VISUAL_TILE = 0.4
 """Metres: the longest piece a long thin box (a line, a wall) is drawn in. TinyRenderer scans the whole bounding
 box of each triangle on the screen, and a long box seen at a slant has thin triangles whose bounding boxes fill
-the screen: drawn in tiles, the same perspective image costs 13 ms instead of 20-22 (measured in the coach world)."""
+the screen: drawn in tiles, the perspective image costs 13 ms instead of 20-22 (measured in the coach world), and
+comes out the same but for a rare pixel on a seam between two tiles (2 of 300 random images, one pixel each)."""
 
 MAX_SHAPES = 16
 """Shapes in one visual shape array: pybullet's command holds 16 (MAX_COMPOUND_COLLISION_SHAPES), and more crash it."""

@@ -1,4 +1,4 @@
-"""The `mlrl-lab` command line: list, and a refused scenario name."""
+"""The `mlrl-lab` command line: list, a refused scenario name and a refused bench length."""
 
 from __future__ import annotations
 
@@ -25,3 +25,9 @@ def test_serve_refuses_unknown_scenario() -> None:
     result = _cli("serve", "--scenario", "volleyball", "--port", "0")
     assert result.returncode == 2
     assert "--scenario: unknown scenario 'volleyball'; allowed: navigation" in result.stderr
+
+
+def test_bench_refuses_fewer_steps_than_stretches() -> None:
+    result = _cli("bench", "--steps", "5")
+    assert result.returncode == 2
+    assert "--steps: need at least 20 (one per stretch), got 5" in result.stderr
