@@ -48,7 +48,7 @@ def _builder(env: scenarios.SoccerEnv, scenario: str, seed: int) -> AutoConstruc
     return auto_construction(recipe, env.variables, np.random.default_rng(seed))
 
 
-def _explorer(
+def learning_stage(
     scenario: str, seed: int, to_action: Callable[[Commands], int]
 ) -> tuple[scenarios.SoccerEnv, AutoConstruction, EnvDriver]:
     """`scenario`'s world, S3's construction on it and the driver between them, reset: the lab's learning stage."""
@@ -61,7 +61,7 @@ def _explorer(
 
 def explore(scenario: str, steps: int, seed: int) -> tuple[float, AutoConstruction]:
     """Run S3's learning stage for `steps` control steps in `scenario`'s world, as the lab's experiment does."""
-    env, builder, driver = _explorer(scenario, seed, lambda commands: commands[WHEELS])
+    env, builder, driver = learning_stage(scenario, seed, lambda commands: commands[WHEELS])
     t = time.perf_counter()
     driver.learn(builder, steps)
     rate = steps / (time.perf_counter() - t)
@@ -143,7 +143,7 @@ def pipeline(steps: int, seed: int = 0, stretches: int = STRETCHES) -> Pipeline:
         record(a)
         return a
 
-    env, builder, driver = _explorer(S5, seed, taken)
+    env, builder, driver = learning_stage(S5, seed, taken)
     # The first full collection of the heap the imports left (50-80 ms, measured) would fall into one side at
     # random, a few percent of its time: collect it now, and keep it out of later collections.
     gc.collect()
@@ -285,5 +285,8 @@ def summary(r: dict[str, Any]) -> str:
         f"replanning, {r['replan_states']} states x {r['replan_modules']} modules: "
         f"{r['module_replans_per_s']:.0f} module replans/s ({r['layer_replans_per_s']:.0f} batched replans/s)",
     ]
+    steps = {k.removeprefix("step_us_"): v for k, v in r.items() if k.startswith("step_us_")}
+    if steps:
+        lines.append("inside the loop, us per step:   " + ", ".join(f"{k} {v:.1f}" for k, v in steps.items()))
     lines += [f"  target {k}: {'met' if ok else 'NOT met'}" for k, ok in r["targets_met"].items()]
     return "\n".join(lines)

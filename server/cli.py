@@ -46,6 +46,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=20_000,
         help="control steps of the learning pipeline measured, in 20 stretches after one more of warm-up",
     )
+    bench.add_argument(
+        "--breakdown", action="store_true", help="also time each part of a learning step inside the loop (~30 s)"
+    )
     return parser
 
 
@@ -120,6 +123,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.steps < bench.STRETCHES:
             parser.error(f"--steps: need at least {bench.STRETCHES} (one per stretch), got {args.steps}")
         figures = bench.run(args.steps)
+        if args.breakdown:
+            from server import bench_steps
+
+            figures.update({k: round(v, 2) for k, v in bench_steps.run().items()})
         print(bench.summary(figures), flush=True)
         if args.json:
             print(json.dumps(figures))

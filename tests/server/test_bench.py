@@ -39,3 +39,13 @@ def test_the_rates_leave_out_as_many_stretch_pairs_at_the_top_as_at_the_bottom()
     assert run.kept() == [0, 1, 2, 4, 5, 6, 8, 9]
     assert run.learning_steps_per_s / run.physics_steps_per_s == pytest.approx(1.0 / 1.1)
     assert run.ratio_all_stretches == pytest.approx(10.5 / 11.9)
+
+
+def test_the_breakdown_times_each_part_of_a_learning_step_apart_from_the_physics() -> None:
+    from server import bench_steps
+
+    costs = bench_steps.run(steps=300, reps=1)
+    parts = ("sensors", "paddle_read", "naming", "learner")
+    assert set(costs) == {f"step_us_{p}" for p in parts} | {"step_us_physics_only"}
+    assert costs["step_us_sensors"] > 0 and costs["step_us_learner"] > 0
+    assert all(costs[f"step_us_{p}"] < costs["step_us_physics_only"] for p in parts)  # no part times a physics step
