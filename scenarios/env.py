@@ -127,7 +127,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         if self.sensors.noise_std > 0.0 or self.sensors.dropout > 0.0:
             self.sensors.seed(np.random.default_rng(self.np_random.integers(2**63)))
         state = self._state(start.robot)
-        return self._observe(state), self._info(state, False, False)
+        return self.observe(state), self._info(state, False, False)
 
     def _start(self) -> Start:
         """The task's start, drawn again while the opponent's guard point would fall on the ball or the robot."""
@@ -142,7 +142,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One control period (1/30 s); see the class for the action's layout."""
         state, reward, terminated, truncated, info = self.step_world(action)
-        return self._observe(state), reward, terminated, truncated, info
+        return self.observe(state), reward, terminated, truncated, info
 
     def step_world(self, action: int) -> tuple[WorldState, float, bool, bool, dict[str, Any]]:
         """`step` without the sensors: the physics, the true world state, the task's tests and the info, as
@@ -185,8 +185,9 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         w = self.world
         return WorldState(pose, w.ball_xy() if self._has_ball else None, w.contact)
 
-    def _observe(self, state: WorldState, *, opponent: bool = True) -> np.ndarray:
-        """The sensors' reading of `state`, with the opponent and the paddle where the world has them now."""
+    def observe(self, state: WorldState, *, opponent: bool = True) -> np.ndarray:
+        """The sensors' reading of `state` (as `step_world` returns it), with the opponent and the paddle where the
+        world has them now: what `step` adds to `step_world`."""
         w = self.world
         in_play = w.opponent_pose() if opponent and self._has_opponent and w.opponent_active else None
         paddle = w.robot.paddle_angle() if self._has_kicker else 0.0
@@ -214,7 +215,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
     def observation_at(self, x: float, y: float, heading_rad: float) -> np.ndarray:
         """The observation the robot would read at this pose, with the ball and opponent where they are now. The
         sensors are analytic, so the world is not touched at all: every body stays where it is."""
-        return self._observe(self._state((float(x), float(y), float(heading_rad))))
+        return self.observe(self._state((float(x), float(y), float(heading_rad))))
 
     def target_observation(self, task: str) -> np.ndarray:
         """The observation at the target pose of `task` (the paper's target situation), the ball at its target."""
@@ -224,7 +225,7 @@ class SoccerEnv(gym.Env[np.ndarray, int]):
         ball = self.tasks[task].spec.target.ball
         if ball is None or not self._has_ball:
             return self.observation_at(*pose)
-        return self._observe(WorldState(pose, ball), opponent=False)
+        return self.observe(WorldState(pose, ball), opponent=False)
 
     def set_robot_pose(self, x: float, y: float, heading_rad: float) -> None:
         """Teleport the robot to rest at (x, y) facing `heading_rad` (an intervention); the episode clock runs on."""

@@ -25,25 +25,21 @@ def run(steps: int = 6000, reps: int = 5, seed: int = 0) -> dict[str, float]:
     `sensors` (the observation, the paddle read included), `paddle_read` alone, `naming` (the variables by name)
     and `learner` (S3's learning stage at the bottom level: state, held command, counts)."""
     env, builder, _ = learning_stage(S5, seed, lambda commands: commands[WHEELS])
-    world, sensors = env.world, env.sensors
     rng = np.random.default_rng(seed)
     actions = np.repeat(rng.integers(9, size=steps // HOLD + 1), HOLD)[:steps].tolist()
 
-    def sensing(state: Any) -> Callable[[], object]:
-        return lambda: sensors.observe(*state.robot, state.ball, None, world.paddle_angle())
-
     def naming(state: Any) -> Callable[[], object]:
-        obs = sensors.observe(*state.robot, state.ball, None, world.paddle_angle())
+        obs = env.observe(state)
         return lambda: env.named(obs)
 
     def learner(state: Any) -> Callable[[], object]:
-        reading = env.named(sensors.observe(*state.robot, state.ball, None, world.paddle_angle()))
+        reading = env.named(env.observe(state))
         return lambda: builder.act(reading)
 
     parts: dict[str, Callable[[Any], Callable[[], object]]] = {
         "timer": lambda state: lambda: None,
-        "sensors": sensing,
-        "paddle_read": lambda state: world.paddle_angle,
+        "sensors": lambda state: lambda: env.observe(state),
+        "paddle_read": lambda state: env.world.paddle_angle,
         "naming": naming,
         "learner": learner,
     }
