@@ -95,14 +95,16 @@ class Pipeline:
     @property
     def learning_steps_per_s(self) -> float:
         """Over the stretches `kept`."""
-        kept = self.kept()
-        return self.stretch * len(kept) / sum(self.learning_s[k] for k in kept)
+        return self._rate(self.learning_s)
 
     @property
     def physics_steps_per_s(self) -> float:
         """Over the stretches `kept`."""
+        return self._rate(self.physics_s)
+
+    def _rate(self, seconds: list[float]) -> float:
         kept = self.kept()
-        return self.stretch * len(kept) / sum(self.physics_s[k] for k in kept)
+        return self.stretch * len(kept) / sum(seconds[k] for k in kept)
 
     @property
     def ratio_all_stretches(self) -> float:
